@@ -76,6 +76,10 @@ impl BodyShape {
                 min: *min,
                 max: *max,
             }),
+            MeshSpec::Cup(cup) => Ok(BodyShape::Bounds {
+                min: cup.bounds().0,
+                max: cup.bounds().1,
+            }),
             MeshSpec::Tank { min, max } => Ok(BodyShape::Bounds {
                 min: *min,
                 max: *max,

@@ -24,6 +24,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod body_shape;
+pub mod cone_cup;
 pub mod coupling;
 pub mod derived;
 pub mod emit;

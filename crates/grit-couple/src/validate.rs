@@ -413,6 +413,17 @@ impl Scene {
                     p.ordered_box(&format!("{path}.mesh"), *min, *max);
                     ok = p.0.len() == before;
                 }
+                MeshSpec::Cup(cup) => {
+                    let problems = cup.problems();
+                    ok = problems.is_empty();
+                    for (field, value, allowed) in problems {
+                        p.push(
+                            format!("{path}.mesh.{field}"),
+                            format!("{value} is out of range"),
+                            allowed,
+                        );
+                    }
+                }
                 MeshSpec::Bucket { params, offset } => {
                     let before = p.0.len();
                     if let Err(e) = params.validate() {

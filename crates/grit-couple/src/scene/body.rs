@@ -56,6 +56,9 @@ pub enum MeshSpec {
         /// Upper corner [m].
         max: DVec3,
     },
+    /// A conical cup opening towards +z (floor disc + conical wall, see
+    /// [`crate::cone_cup`]): turns a jet travelling along -z by 90 deg + `wall_angle`.
+    Cup(crate::cone_cup::ConeCup),
     /// An axis-aligned box [m] (a plate is a thin box).
     Box {
         /// Lower corner [m].

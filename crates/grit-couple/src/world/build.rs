@@ -51,6 +51,10 @@ fn mesh_of(spec: &MeshSpec, base_dir: &Path, name: &str) -> Result<SurfaceMesh, 
             let (v, t) = weld(&box_triangles(*min, *max));
             SurfaceMesh::from_triangles(v, t).map_err(err)
         }
+        MeshSpec::Cup(cup) => {
+            let (v, t) = weld(&cup.triangles());
+            SurfaceMesh::from_triangles(v, t).map_err(err)
+        }
         MeshSpec::Tank { min, max } => {
             let (v, t) = weld(&crate::body_shape::tank_triangles(*min, *max));
             SurfaceMesh::from_triangles(v, t).map_err(err)
