@@ -23,9 +23,9 @@ pub struct Grains {
     /// Angular velocities [rad/s]; `None` when rotation is off (the default).
     pub angular_velocity: Option<Vec<DVec3>>,
     /// Next id handed out by `push`.
-    next_id: u64,
+    pub(crate) next_id: u64,
     /// Bumped on every structural change (push, retain) so solvers can remap their histories.
-    layout_version: u64,
+    pub(crate) layout_version: u64,
 }
 
 impl Grains {

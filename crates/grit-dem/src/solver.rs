@@ -17,6 +17,10 @@ use glam::DVec3;
 use rayon::prelude::*;
 use std::collections::HashMap;
 
+#[path = "solver_state.rs"]
+mod state;
+pub use state::{ColumnData, StateColumn, StateColumns, StateError};
+
 /// Effective elastic properties of a material pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PairProps {
