@@ -57,25 +57,15 @@ pub fn run(args: &[String]) -> Result<(), String> {
             }
         }
         [name] => run_one(name),
-        _ => Err("usage: cargo xtask bench [neighbours|mesh|sph|dem|pelton]".to_string()),
+        [name, rest @ ..] if name == "pelton" => bench_pelton(rest),
+        _ => Err("usage: cargo xtask bench [neighbours|mesh|sph|dem|pelton [--end-time S] [--out DIR] [--threads N] [SCENE.ron ...]]".to_string()),
     }
 }
 
 /// Runs the benchmark `name`.
 fn run_one(name: &str) -> Result<(), String> {
     if name == "pelton" {
-        let scene = workspace_root().join("data/cases/pelton.ron");
-        if !scene.is_file() {
-            return Err(format!(
-                "the pelton benchmark runs {} through the runner, and that file does not exist yet",
-                scene.display()
-            ));
-        }
-        let setup = Hdf5Setup::detect()?;
-        let mut command = cargo_with_hdf5(&setup, &["run", "--release", "-p", "grit"]);
-        command.args(["--", "run"]).arg(&scene);
-        command.args(["--out", "target/cases/pelton-bench.h5"]);
-        return run_command(&mut command);
+        return bench_pelton(&[]);
     }
     let Some(bench) = BENCHES.iter().find(|b| b.name == name) else {
         return Err(format!(
@@ -106,4 +96,33 @@ fn run_one(name: &str) -> Result<(), String> {
         "--example",
         bench.example,
     ]))
+}
+
+/// `bench pelton [ARGS]`: the example `bench_pelton` of the runner crate (it links HDF5), in
+/// release: three resolutions of the Pelton case to a common end time, speed (wall and CPU time,
+/// particle-steps per second, load) against the change of force, wear, impacts and hit share from
+/// one resolution to the next; writes target/bench/pelton/resolution.{md,svg}. `ARGS` go to the
+/// example (`--end-time S`, `--out DIR`, `--threads N`, scene files instead of the ladder).
+fn bench_pelton(args: &[String]) -> Result<(), String> {
+    let example = workspace_root().join("crates/grit/examples/bench_pelton.rs");
+    if !example.is_file() {
+        return Err(format!(
+            "the pelton benchmark is the example {}, which does not exist",
+            example.display()
+        ));
+    }
+    let setup = Hdf5Setup::detect()?;
+    let mut command = cargo_with_hdf5(
+        &setup,
+        &[
+            "run",
+            "--release",
+            "-p",
+            "grit",
+            "--example",
+            "bench_pelton",
+        ],
+    );
+    command.arg("--").args(args);
+    run_command(&mut command)
 }

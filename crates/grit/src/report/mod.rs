@@ -10,7 +10,8 @@
 //! - `<case>_histograms.svg`: impact angle and speed histograms;
 //! - `<case>_summary.md` / `.csv`: per model, the removed mass, the peak depth and where it sits,
 //!   the force on the body, the share of the jet's grains that hit it; and the pattern
-//!   correlation between the models ([`patterns`]).
+//!   correlation between the models ([`patterns`]), and the statistical-uncertainty statement
+//!   for the triangles carrying most of each model's wear ([`uncertainty`]).
 //!
 //! Over several cases on one mesh (jet angles, [`report_study`]): `<study>_summary.md/.csv` and
 //! `<study>_patterns.md/.csv` with the correlation between angles for each model.
@@ -50,6 +51,7 @@
 //! # std::fs::remove_dir_all(&dir).ok();
 //! ```
 
+pub mod bucket_zones;
 pub mod colour;
 pub mod correlation;
 mod error;
@@ -59,9 +61,11 @@ mod input;
 pub mod patterns;
 pub mod projection;
 pub mod recorder;
+pub mod resolution;
 pub mod series_plot;
 pub mod summary;
 pub mod svg;
+pub mod uncertainty;
 pub mod wear_map;
 
 use std::path::{Path, PathBuf};
@@ -82,6 +86,8 @@ pub struct CaseReport {
     pub fields: MapFields,
     /// Pattern correlation between every pair of models.
     pub model_pairs: Vec<PairCorrelation>,
+    /// The statistical-uncertainty statement per model ([`uncertainty`]).
+    pub uncertainty: Vec<uncertainty::ModelUncertainty>,
     /// The files written.
     pub files: Vec<PathBuf>,
     /// The markdown text of the case's report (also in `<case>_summary.md`).
@@ -93,6 +99,7 @@ pub fn report_case(case: &CaseData, dir: &Path) -> Result<CaseReport, ReportErro
     let fields = map_fields(case)?;
     let summary = summarise(case, &fields);
     let model_pairs = model_correlations(&case.case, &fields);
+    let uncertainty = uncertainty::model_uncertainty(case, &fields);
     let mut files = Vec::new();
     let path = |suffix: &str| dir.join(format!("{}_{suffix}", case.case));
 
@@ -109,13 +116,14 @@ pub fn report_case(case: &CaseData, dir: &Path) -> Result<CaseReport, ReportErro
     }
     let markdown = format!(
         "# Wear report: {}\n\nJet angle {:+.0} deg; {} simulated impacts; maps smoothed over L = {:.3e} m; \
-         relative uncertainty 1/sqrt(N_eff), hatched above {:.0} %.\n\n## Summary\n\n{}\n## Patterns between models\n\n{}",
+         relative uncertainty 1/sqrt(N_eff), hatched above {:.0} %.\n\n## Summary\n\n{}\n## Statistical uncertainty\n\n{}\n## Patterns between models\n\n{}",
         case.case,
         case.angle_deg,
         summary.impacts,
         case.smoothing_length,
         100.0 * case.max_relative_uncertainty,
         summary::summary_markdown(std::slice::from_ref(&summary)),
+        uncertainty::uncertainty_markdown(case, &uncertainty),
         patterns::patterns_markdown(&model_pairs)
     );
     let p = path("summary.md");
@@ -131,6 +139,7 @@ pub fn report_case(case: &CaseData, dir: &Path) -> Result<CaseReport, ReportErro
         summary,
         fields,
         model_pairs,
+        uncertainty,
         files,
         markdown,
     })
