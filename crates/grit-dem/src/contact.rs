@@ -212,6 +212,7 @@ pub struct ContactOutput {
 
 impl PreparedContact {
     /// Evaluates the contact and advances its history over `dt` [s].
+    #[inline(always)]
     pub fn evaluate(&self, c: &ContactInput, state: &mut ContactState, dt: f64) -> ContactOutput {
         let n = c.normal;
         let d = c.overlap;
@@ -221,9 +222,10 @@ impl PreparedContact {
             state.active = true;
             state.impact_speed = delta_dot.max(0.0);
         }
-        let sqrt_d = d.sqrt();
-        let sqrt_r = c.r_star.sqrt();
-        let k = 4.0 / 3.0 * c.e_star * sqrt_r;
+        // s = sqrt(R* delta): Hertz F = 4/3 E* s delta, k_t = 8 G* s, and the viscoelastic
+        // sqrt(m* K) delta^(1/4) = sqrt(m* 4/3 E* s): two square roots per contact.
+        let kc = 4.0 / 3.0 * c.e_star;
+        let s = (c.r_star * d).sqrt();
         let elastic = match (self.model.normal, c.yield_pressure) {
             (NormalLaw::ThorntonNing, Some(py)) => thornton_ning::force(
                 d,
@@ -233,7 +235,7 @@ impl PreparedContact {
                 &mut state.delta_max,
                 &mut state.f_max,
             ),
-            _ => k * d * sqrt_d,
+            _ => kc * s * d,
         };
         let fn_total = match self.damping {
             PreparedDamping::None => elastic,
@@ -245,7 +247,7 @@ impl PreparedContact {
                 }
             }
             PreparedDamping::Viscoelastic(alpha) => {
-                elastic + alpha * (c.m_star * k).sqrt() * sqrt_d.sqrt() * delta_dot
+                elastic + alpha * (c.m_star * kc * s).sqrt() * delta_dot
             }
         }
         .max(0.0);
@@ -268,7 +270,7 @@ impl PreparedContact {
                     }
                 }
                 xi += vt * dt;
-                let kt = 8.0 * c.g_star * sqrt_r * sqrt_d;
+                let kt = 8.0 * c.g_star * s;
                 let mut ft = -kt * xi;
                 let limit = t.friction * fn_total;
                 let mag2 = ft.length_squared();
@@ -292,7 +294,7 @@ impl PreparedContact {
             tangential: ft,
             normal_force: fn_total,
             slip,
-            hertz_energy: 0.4 * k * d * d * sqrt_d,
+            hertz_energy: 0.4 * kc * s * d * d,
         }
     }
 }

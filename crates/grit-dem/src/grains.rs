@@ -213,6 +213,19 @@ impl Grains {
         if let Some(w) = &self.angular_velocity {
             check("angular_velocity", w.len())?;
         }
+        // Fast pass without early exit (vectorises); the detailed loop below runs only to name
+        // the first bad value.
+        let mut ok = true;
+        for i in 0..n {
+            let (r, m) = (self.radius[i], self.mass[i]);
+            let (x, v) = (self.position[i], self.velocity[i]);
+            ok &= (r > 0.0) & (r < f64::INFINITY) & (m > 0.0) & (m < f64::INFINITY);
+            ok &= x.is_finite() & v.is_finite();
+            ok &= (self.material[i] as usize) < materials;
+        }
+        if ok {
+            return Ok(());
+        }
         for i in 0..n {
             let id = self.id[i];
             let bad = |field, value| {

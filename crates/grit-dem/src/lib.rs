@@ -48,6 +48,7 @@ pub mod rng;
 pub mod solver;
 pub mod thornton_ning;
 pub mod wall;
+pub mod wall_load;
 
 pub use config::DemConfig;
 pub use contact::{ContactModel, Damping, NormalLaw, RollingResistance, Tangential};
@@ -58,3 +59,4 @@ pub use grains::Grains;
 pub use material::DemMaterial;
 pub use solver::{DemSolver, DemStepReport};
 pub use wall::{PlaneWall, WallHit, WallRef};
+pub use wall_load::WallLoad;

@@ -1,6 +1,10 @@
-//! The Verlet list of grain pairs: every pair closer than r_i + r_j + skin, once, found through
-//! the `grit_kernels::CellGrid`, rebuilt when a grain has moved more than half the skin or grains
-//! were added or removed. Pairs are stored sorted by their id key (lower id, higher id) so the
+//! The Verlet list of grain pairs: every pair closer than r_i + r_j + e_i + e_j, once, found
+//! through the `grit_kernels::CellGrid`, where each grain's reach e = skin/2 + 2 |v| dt covers
+//! its motion over the step about to be taken (so predicted impacts of fast grains are in the
+//! list); rebuilt when a grain's displacement since the build plus its motion over the next step
+//! exceeds its reach, or grains were added or removed. A pair missing from the list is then
+//! apart at every instant of the step (each grain stays within its reach of where it was at
+//! the build). Pairs are stored sorted by their id key (lower id, higher id) so the
 //! contact histories carry over by a merge, and a per-grain index (CSR) lists each grain's pairs
 //! in ascending pair order for the fixed-order gather of pair forces.
 
@@ -10,6 +14,9 @@ use crate::grains::Grains;
 use glam::DVec3;
 use grit_kernels::{CellGrid, GridSpec};
 use rayon::prelude::*;
+
+/// Grains per work item of the rebuild (fixed, so the output order never depends on threads).
+const REBUILD_CHUNK: usize = 2048;
 
 /// Candidate pairs with their contact histories.
 #[derive(Debug, Clone, Default)]
@@ -24,6 +31,10 @@ pub struct PairList {
     pub state: Vec<ContactState>,
     /// True where the pair touched at the last accepted step (its `state` is live).
     pub active: Vec<bool>,
+    /// True where a touching pair is an impact being sub-stepped on its own (it began inside a
+    /// step as a predicted impact); such pairs do not limit the global step while they touch.
+    /// May be shorter than the list (missing entries read as false).
+    pub local: Vec<bool>,
     /// CSR offsets into `entries`, one per grain + 1.
     pub start: Vec<u32>,
     /// Pair index << 1 | side (0: the grain is `i`, 1: it is `j`), ascending per grain.
@@ -32,6 +43,9 @@ pub struct PairList {
     pub built_at: Vec<DVec3>,
     /// Absolute skin of the last build [m].
     pub skin: f64,
+    /// Reach of each grain at the last build [m] (skin/2 + 2 |v| dt); when its length is not
+    /// the number of grains, every reach reads as skin/2.
+    pub reach: Vec<f64>,
     /// `Grains::layout_version` at the last build.
     pub layout: u64,
     /// True once built.
@@ -39,8 +53,9 @@ pub struct PairList {
 }
 
 impl PairList {
-    /// True when the list must be rebuilt for these grains and this skin [m].
-    pub fn needs_rebuild(&self, grains: &Grains, skin: f64) -> bool {
+    /// True when the list must be rebuilt for these grains, this skin [m] and a step of `dt`
+    /// [s] about to be taken (0 when unknown).
+    pub fn needs_rebuild(&self, grains: &Grains, skin: f64, dt: f64) -> bool {
         if !self.valid
             || self.layout != grains.layout_version()
             || self.built_at.len() != grains.len()
@@ -48,24 +63,50 @@ impl PairList {
         {
             return true;
         }
-        let half2 = 0.25 * skin * skin;
-        grains
-            .position
-            .par_iter()
-            .zip(self.built_at.par_iter())
+        let per_grain = self.reach.len() == grains.len();
+        let half = 0.5 * skin;
+        (0..grains.len())
+            .into_par_iter()
             .with_min_len(4096)
-            .any(|(a, b)| (*a - *b).length_squared() > half2)
+            .any(|a| {
+                let e = if per_grain { self.reach[a] } else { half };
+                let d2 = (grains.position[a] - self.built_at[a]).length_squared();
+                let s = if dt > 0.0 {
+                    grains.velocity[a].length() * dt
+                } else {
+                    0.0
+                };
+                // |x - x_build| + |v| dt > e
+                e <= s || d2 > (e - s) * (e - s)
+            })
     }
 
     /// Rebuilds the list, carrying the histories of surviving pairs over by id.
-    pub fn rebuild(&mut self, grains: &Grains, skin: f64) -> Result<(), DemError> {
+    /// `dt` [s] is the step about to be taken (0 when unknown): each grain's reach covers its
+    /// motion over it.
+    pub fn rebuild(&mut self, grains: &Grains, skin: f64, dt: f64) -> Result<(), DemError> {
         let n = grains.len();
         let r_max = grains.radius.iter().copied().fold(0.0, f64::max);
+        let half = 0.5 * skin;
+        let reach: Vec<f64> = grains
+            .velocity
+            .iter()
+            .map(|v| half + 2.0 * v.length() * dt)
+            .collect();
+        // "Fast" grains reach further than a skin: they search with their own reach (few);
+        // the others search with the largest slow reach.
+        let fast = |e: f64| e > skin;
+        let e_slow = reach
+            .iter()
+            .copied()
+            .filter(|&e| !fast(e))
+            .fold(half, f64::max);
+        let e_all = reach.iter().copied().fold(half, f64::max);
         let mut found: Vec<(u64, u64, u32, u32)> = Vec::new();
         if n > 1 && r_max > 0.0 {
             // Cells at least one interaction range wide; coarser when a far-away grain would
             // make the bounding box need too many cells (queries stay exact, just slower).
-            let mut cell = 2.0 * r_max + skin;
+            let mut cell = 2.0 * (r_max + e_slow);
             let mut spec = GridSpec::bounding(&grains.position, cell);
             loop {
                 let l = spec.lengths();
@@ -86,22 +127,41 @@ impl PairList {
                 let pos = &grains.position;
                 let rad = &grains.radius;
                 let ids = &grains.id;
-                let per: Vec<Vec<(u64, u64, u32, u32)>> = (0..n)
+                let reach = &reach;
+                // Fixed chunks of grains, one output vector each (no allocation per grain);
+                // each grain's pairs sorted by key so the whole list comes out sorted whenever
+                // ids ascend with the index (always, unless the caller reordered grains).
+                let per: Vec<Vec<(u64, u64, u32, u32)>> = (0..n.div_ceil(REBUILD_CHUNK))
                     .into_par_iter()
-                    .with_min_len(256)
-                    .map(|a| {
-                        let mut out = Vec::new();
-                        let ra = rad[a];
-                        grid.for_each_within(pos, pos[a], ra + r_max + skin, |b, _d, r| {
-                            if b > a && r < ra + rad[b] + skin {
-                                let (i, j) = if ids[a] < ids[b] { (a, b) } else { (b, a) };
-                                out.push((ids[i], ids[j], i as u32, j as u32));
-                            }
-                        });
+                    .map(|c| {
+                        let lo = c * REBUILD_CHUNK;
+                        let hi = (lo + REBUILD_CHUNK).min(n);
+                        let mut out = Vec::with_capacity(8 * (hi - lo));
+                        for a in lo..hi {
+                            let first = out.len();
+                            let (ra, ea) = (rad[a], reach[a]);
+                            // Each pair once: slow-slow from the lower index, fast-slow from the
+                            // fast grain, fast-fast from the lower index.
+                            let fa = fast(ea);
+                            let q = ra + r_max + ea + if fa { e_all } else { e_slow };
+                            grid.for_each_within(pos, pos[a], q, |b, _d, r| {
+                                let fb = fast(reach[b]);
+                                let mine = if fa == fb { b > a } else { fa };
+                                if mine && r < ra + rad[b] + ea + reach[b] {
+                                    let (i, j) = if ids[a] < ids[b] { (a, b) } else { (b, a) };
+                                    out.push((ids[i], ids[j], i as u32, j as u32));
+                                }
+                            });
+                            out[first..].sort_unstable_by_key(|p| (p.0, p.1));
+                        }
                         out
                     })
                     .collect();
-                found = per.into_iter().flatten().collect();
+                let total = per.iter().map(Vec::len).sum();
+                found = Vec::with_capacity(total);
+                for v in per {
+                    found.extend_from_slice(&v);
+                }
             }
         }
         if !found.is_sorted_by_key(|p| (p.0, p.1)) {
@@ -109,6 +169,7 @@ impl PairList {
         }
         // Carry histories over by merging the two sorted key lists.
         let mut state = vec![ContactState::default(); found.len()];
+        let mut local = vec![false; found.len()];
         let mut o = 0;
         for (k, p) in found.iter().enumerate() {
             let key = (p.0, p.1);
@@ -117,6 +178,7 @@ impl PairList {
             }
             if o < self.key.len() && self.key[o] == key && self.active[o] {
                 state[k] = self.state[o];
+                local[k] = self.local.get(o).copied().unwrap_or(false);
             }
         }
         self.key = found.iter().map(|p| (p.0, p.1)).collect();
@@ -124,6 +186,7 @@ impl PairList {
         self.j = found.iter().map(|p| p.3).collect();
         self.active = state.iter().map(|s| s.active).collect();
         self.state = state;
+        self.local = local;
         // Per-grain CSR, ascending pair index per grain.
         let mut count = vec![0u32; n + 1];
         for k in 0..self.i.len() {
@@ -145,6 +208,7 @@ impl PairList {
         self.start = count;
         self.entries = entries;
         self.built_at = grains.position.clone();
+        self.reach = reach;
         self.skin = skin;
         self.layout = grains.layout_version();
         self.valid = true;

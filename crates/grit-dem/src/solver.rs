@@ -13,9 +13,14 @@ use crate::material::{
 };
 use crate::pair_list::PairList;
 use crate::wall::{WallHit, WallRef};
+use crate::wall_load::WallLoad;
 use glam::DVec3;
+use impact_substep::ImpactSet;
 use rayon::prelude::*;
 use std::collections::HashMap;
+
+#[path = "impact_substep.rs"]
+mod impact_substep;
 
 #[path = "solver_state.rs"]
 mod state;
@@ -29,12 +34,13 @@ struct PairProps {
     yield_pressure: Option<f64>,
 }
 
-/// Force and torques of one grain pair (force on grain i; grain j gets its negative).
+/// Force and torque parts of one grain pair: the force on grain i (grain j gets its negative)
+/// and n x F_t (each grain's friction torque is minus its own radius times it). The rolling
+/// torque on grain i (grain j gets its negative) is kept apart, written only when used.
 #[derive(Debug, Clone, Copy, Default)]
 struct PairForce {
     f: DVec3,
-    ti: DVec3,
-    tj: DVec3,
+    nxf: DVec3,
 }
 
 /// The history of one grain-wall contact.
@@ -69,6 +75,14 @@ pub struct DemStepReport {
     pub max_substeps: usize,
     /// True when the Verlet list was rebuilt this step.
     pub rebuilt: bool,
+    /// Grains integrated by the time-of-impact sub-stepping of grain-grain impacts this step
+    /// (the grains of predicted or ongoing fast impacts; all others took one step).
+    pub impact_grains: usize,
+    /// Sub-steps the impact grains took (0 when there were none).
+    pub impact_substeps: usize,
+    /// The grains' load on each wall (index as in the `walls` slice): mean force and torque
+    /// about the world origin over the step; see `WallLoad`.
+    pub wall_loads: Vec<WallLoad>,
 }
 
 /// The grain solver. Holds the contact histories; the grains themselves stay with the caller.
@@ -83,6 +97,7 @@ pub struct DemSolver {
     next_state: Vec<ContactState>,
     next_active: Vec<bool>,
     pair_force: Vec<PairForce>,
+    pair_roll: Vec<DVec3>,
     wall_states: Vec<Vec<WallContact>>,
     wall_ids: Vec<u64>,
     wall_layout: Option<u64>,
@@ -124,6 +139,12 @@ impl Q2 {
         }
     }
 
+    /// True when this pair's own contact-time limit is below the step whose threshold
+    /// `x10` = (dt / (contact_time_fraction c))^10 is given (q^2 < x10).
+    fn exceeds(self, x10: f64) -> bool {
+        self.den > 0.0 && self.num < x10 * self.den
+    }
+
     /// q itself [s^5] (t_c = 2.868 q^(1/5)), infinite for `NONE`.
     fn q(self) -> f64 {
         if self.den > 0.0 {
@@ -132,6 +153,32 @@ impl Q2 {
             f64::INFINITY
         }
     }
+}
+
+/// What the pair pass learned of one pair.
+#[derive(Debug, Clone, Copy)]
+struct PairOutcome {
+    /// Its step-limit measure (`Q2::NONE` when it does not limit the step).
+    q: Q2,
+    /// Rayleigh time if touching [s] (infinite otherwise).
+    tr: f64,
+    /// 1 when touching.
+    touching: usize,
+    /// True when the pair is left to the impact sub-stepper.
+    impact: bool,
+}
+
+impl PairOutcome {
+    const FREE: PairOutcome = PairOutcome {
+        q: Q2::NONE,
+        tr: f64::INFINITY,
+        touching: 0,
+        impact: false,
+    };
+    const IMPACT: PairOutcome = PairOutcome {
+        impact: true,
+        ..PairOutcome::FREE
+    };
 }
 
 /// Grains per work item of the grain pass (fixed, so the merge order never depends on threads).
@@ -149,9 +196,8 @@ struct GrainView {
     material: u16,
 }
 
-/// One grain's step summary.
+/// One grain's step summary (its events go straight into the chunk's list).
 struct GrainOut {
-    events: Vec<WallContactEvent>,
     substeps: usize,
     wall_contacts: usize,
 }
@@ -160,6 +206,8 @@ struct GrainOut {
 #[derive(Default)]
 struct GrainAcc {
     events: Vec<WallContactEvent>,
+    /// Per wall: impulse and angular impulse [N s, N m s] (divided by dt at the end).
+    loads: Vec<WallLoad>,
     substepped: usize,
     max_substeps: usize,
     wall_contacts: usize,
@@ -172,15 +220,19 @@ impl GrainAcc {
         }
         self.max_substeps = self.max_substeps.max(o.substeps);
         self.wall_contacts += o.wall_contacts;
-        if !o.events.is_empty() {
-            self.events.extend(o.events);
-        }
     }
 
     fn merge(&mut self, mut b: GrainAcc) {
         self.substepped += b.substepped;
         self.max_substeps = self.max_substeps.max(b.max_substeps);
         self.wall_contacts += b.wall_contacts;
+        if self.loads.is_empty() {
+            self.loads = b.loads;
+        } else {
+            for (a, o) in self.loads.iter_mut().zip(&b.loads) {
+                a.add(o);
+            }
+        }
         if self.events.is_empty() {
             self.events = b.events;
         } else {
@@ -223,6 +275,7 @@ impl DemSolver {
             next_state: Vec::new(),
             next_active: Vec::new(),
             pair_force: Vec::new(),
+            pair_roll: Vec::new(),
             wall_states: Vec::new(),
             wall_ids: Vec::new(),
             wall_layout: None,
@@ -250,36 +303,45 @@ impl DemSolver {
         (self.config.skin * r_max).max(f64::MIN_POSITIVE)
     }
 
-    /// Validates the grains and brings the Verlet list up to date.
-    fn prepare(&mut self, grains: &mut Grains) -> Result<bool, DemError> {
+    /// Validates the grains and brings the Verlet list up to date for a step of `dt` [s] (0
+    /// when unknown).
+    fn prepare(&mut self, grains: &mut Grains, dt: f64) -> Result<bool, DemError> {
         if self.config.rotation && grains.angular_velocity.is_none() {
             grains.angular_velocity = Some(vec![DVec3::ZERO; grains.len()]);
         }
         // Every step: the arrays are public, so a caller may have changed any value in place.
         grains.validate(self.materials.len())?;
         let skin = self.skin_abs(grains);
-        if self.pairs.needs_rebuild(grains, skin) {
-            self.pairs.rebuild(grains, skin)?;
+        if self.pairs.needs_rebuild(grains, skin, dt) {
+            self.pairs.rebuild(grains, skin, dt)?;
             return Ok(true);
         }
         Ok(false)
     }
 
-    /// The largest step [s] the current grain-grain contacts and approaching pairs allow:
-    /// `contact_time_fraction` times the Hertz contact time at each pair's equivalent normal speed
-    /// (the speed whose impact reaches the current overlap: v_eq^2 = v_n^2 + 4/5 K delta^2.5/m*),
-    /// and `rayleigh_fraction` times the Rayleigh time of grains in contact. Wall contacts do not
-    /// limit the step: they are sub-stepped per grain. `f64::INFINITY` when nothing limits it.
-    /// (`step` applies the same bound, counting an approaching pair only if it can touch within
-    /// the step it is asked to take, so a step at or below this value is always accepted.)
+    /// The largest step [s] the current grain-grain contacts allow: `contact_time_fraction`
+    /// times the Hertz contact time at each touching pair's equivalent normal speed (the speed
+    /// whose impact reaches the current overlap: v_eq^2 = v_n^2 + 4/5 K delta^2.5/m*), and
+    /// `rayleigh_fraction` times the Rayleigh time of grains in contact. Approaching pairs that
+    /// are not yet touching do not limit the step: `step` predicts their impacts (swept spheres)
+    /// and sub-steps only the grains involved, as it does for impacts still in progress and for
+    /// wall contacts. `f64::INFINITY` when nothing limits it. A step at or below this value is
+    /// always accepted.
     pub fn stable_dt(&mut self, grains: &mut Grains) -> Result<f64, DemError> {
-        self.prepare(grains)?;
+        self.prepare(grains, 0.0)?;
         let parts: Vec<(Q2, f64)> = (0..self.pairs.len())
             .collect::<Vec<usize>>()
             .par_chunks(PAIR_CHUNK)
             .map(|ks| {
                 ks.iter().fold((Q2::NONE, f64::INFINITY), |acc, &k| {
                     let (i, j) = (self.pairs.i[k] as usize, self.pairs.j[k] as usize);
+                    let local =
+                        self.pairs.active[k] && self.pairs.local.get(k).copied().unwrap_or(false);
+                    let r = grains.radius[i] + grains.radius[j];
+                    let d2 = (grains.position[i] - grains.position[j]).length_squared();
+                    if local || d2 >= r * r {
+                        return acc;
+                    }
                     let (q, tr) = self.pair_limit(grains, i, j);
                     (acc.0.min(q), acc.1.min(tr))
                 })
@@ -407,7 +469,7 @@ impl DemSolver {
                 });
             }
         }
-        let rebuilt = self.prepare(grains)?;
+        let rebuilt = self.prepare(grains, dt)?;
         if self.steps == 0 {
             self.check_initial_overlaps(grains)?;
         }
@@ -419,43 +481,62 @@ impl DemSolver {
         self.next_state.resize(np, ContactState::default());
         self.next_active.resize(np, false);
         self.pair_force.resize(np, PairForce::default());
+        self.pair_roll.resize(np, DVec3::ZERO);
         let mut next_state = std::mem::take(&mut self.next_state);
         let mut next_active = std::mem::take(&mut self.next_active);
         let mut pair_force = std::mem::take(&mut self.pair_force);
-        let (q_min, tr_min, touching) = {
+        let mut pair_roll = std::mem::take(&mut self.pair_roll);
+        let x10 = (dt / (self.config.contact_time_fraction * CONTACT_TIME_COEFF)).powi(10);
+        let (q_min, tr_min, touching, impacts) = {
             let this = &*self;
             let g = &*grains;
-            let parts: Vec<(Q2, f64, usize)> = next_state
+            let parts: Vec<(Q2, f64, usize, Vec<u32>)> = next_state
                 .par_chunks_mut(PAIR_CHUNK)
                 .zip(pair_force.par_chunks_mut(PAIR_CHUNK))
                 .zip(next_active.par_chunks_mut(PAIR_CHUNK))
+                .zip(pair_roll.par_chunks_mut(PAIR_CHUNK))
                 .enumerate()
-                .map(|(c, ((sc, fc), ac))| {
-                    let mut acc = (Q2::NONE, f64::INFINITY, 0usize);
-                    for (o, ((st, pf), act)) in sc.iter_mut().zip(fc).zip(ac).enumerate() {
-                        let r = this.eval_pair(g, c * PAIR_CHUNK + o, st, pf, act, dt);
-                        acc = (acc.0.min(r.0), acc.1.min(r.1), acc.2 + r.2);
+                .map(|(c, (((sc, fc), ac), rc))| {
+                    let mut acc = (Q2::NONE, f64::INFINITY, 0usize, Vec::new());
+                    for (o, (((st, pf), act), roll)) in
+                        sc.iter_mut().zip(fc).zip(ac).zip(rc).enumerate()
+                    {
+                        let k = c * PAIR_CHUNK + o;
+                        let r = this.eval_pair(g, k, st, pf, act, roll, dt, x10);
+                        acc.0 = acc.0.min(r.q);
+                        acc.1 = acc.1.min(r.tr);
+                        acc.2 += r.touching;
+                        if r.impact {
+                            acc.3.push(k as u32);
+                        }
                     }
                     acc
                 })
                 .collect();
-            parts
-                .into_iter()
-                .fold((Q2::NONE, f64::INFINITY, 0usize), |a, b| {
-                    (a.0.min(b.0), a.1.min(b.1), a.2 + b.2)
-                })
+            let mut total = (Q2::NONE, f64::INFINITY, 0usize, Vec::new());
+            for (q, tr, t, mut imp) in parts {
+                total.0 = total.0.min(q);
+                total.1 = total.1.min(tr);
+                total.2 += t;
+                total.3.append(&mut imp);
+            }
+            total
         };
         let limit = self.limit_from(q_min, tr_min);
         if dt > limit {
             self.next_state = next_state;
             self.next_active = next_active;
             self.pair_force = pair_force;
+            self.pair_roll = pair_roll;
             return Err(DemError::StepTooLarge { dt, limit });
         }
+        // Commit the new histories; the old ones stay in the scratch buffers until the impact
+        // pass (which restarts its pairs from them) is done.
         std::mem::swap(&mut self.pairs.state, &mut next_state);
         std::mem::swap(&mut self.pairs.active, &mut next_active);
-        self.next_state = next_state;
-        self.next_active = next_active;
+        let (old_state, old_active) = (next_state, next_active);
+        // Grains of predicted impacts: integrated by `substep_impacts`, skipped below.
+        let impact_set = ImpactSet::new(&self.pairs, &impacts, n);
 
         // Grain pass: gather pair forces in fixed order, then walls with sub-steps, written in
         // place; events are concatenated in grain order (ordered reduction).
@@ -473,6 +554,8 @@ impl DemSolver {
         let acc = {
             let this = &*self;
             let pf = &pair_force;
+            let pr = &pair_roll;
+            let rolling = rotation && self.config.contact.rolling.is_some();
             let Grains {
                 id,
                 position,
@@ -499,10 +582,17 @@ impl DemSolver {
                 .zip(omega.par_chunks_mut(GRAIN_CHUNK))
                 .enumerate()
                 .map(|(c, (((wsc, xc), vc), wc))| {
-                    let mut acc = GrainAcc::default();
+                    let mut acc = GrainAcc {
+                        loads: vec![WallLoad::default(); walls.len()],
+                        ..Default::default()
+                    };
+                    let mut hits = Vec::new();
                     for (o, (((ws, x), v), w)) in wsc.iter_mut().zip(xc).zip(vc).zip(wc).enumerate()
                     {
                         let i = c * GRAIN_CHUNK + o;
+                        if impact_set.contains(i) {
+                            continue;
+                        }
                         let (mut f, mut t) = (DVec3::ZERO, DVec3::ZERO);
                         let (s, e) = (
                             this.pairs.start[i] as usize,
@@ -516,10 +606,18 @@ impl DemSolver {
                             let p = &pf[k];
                             if entry & 1 == 0 {
                                 f += p.f;
-                                t += p.ti;
+                                if rolling {
+                                    t += -radius[i] * p.nxf + pr[k];
+                                } else if rotation {
+                                    t += -radius[i] * p.nxf;
+                                }
                             } else {
                                 f -= p.f;
-                                t += p.tj;
+                                if rolling {
+                                    t += -radius[i] * p.nxf - pr[k];
+                                } else if rotation {
+                                    t += -radius[i] * p.nxf;
+                                }
                             }
                         }
                         if let Some(ext) = external_force.get(i) {
@@ -533,7 +631,7 @@ impl DemSolver {
                             radius: radius[i],
                             material: material[i],
                         };
-                        acc.add(this.advance_grain(
+                        let out = this.advance_grain(
                             &gv,
                             x,
                             v,
@@ -545,7 +643,11 @@ impl DemSolver {
                             t,
                             time,
                             dt,
-                        )?);
+                            &mut acc.events,
+                            &mut acc.loads,
+                            &mut hits,
+                        )?;
+                        acc.add(out);
                     }
                     Ok(acc)
                 })
@@ -565,10 +667,69 @@ impl DemSolver {
                 None => Ok(total),
             }
         };
+        let mut acc = match acc {
+            Ok(a) => a,
+            Err(e) => {
+                self.wall_states = wall_states;
+                self.omega_scratch = omega_scratch;
+                self.pair_force = pair_force;
+                self.pair_roll = pair_roll;
+                self.next_state = old_state;
+                self.next_active = old_active;
+                return Err(e);
+            }
+        };
+        if acc.loads.is_empty() {
+            acc.loads = vec![WallLoad::default(); walls.len()];
+        }
+        // Impact pass: the predicted impacts' grains, sub-stepped on their own (sequential).
+        let mut impact_substeps = 0;
+        let any_local = self.pairs.local.iter().any(|&b| b);
+        let outcome = if impact_set.is_empty() {
+            Ok(None)
+        } else {
+            let first_event = acc.events.len();
+            let r = self.substep_impacts(
+                &impact_set,
+                grains,
+                &mut wall_states,
+                &unit_walls,
+                &plane_speed,
+                external_force,
+                &pair_force,
+                &pair_roll,
+                &old_state,
+                &old_active,
+                time,
+                dt,
+                &mut acc,
+            );
+            if acc.events.len() > first_event {
+                // Keep events ordered by grain index, then time (stable sort).
+                acc.events.sort_by_key(|e| e.grain_index);
+            }
+            r.map(Some)
+        };
         self.wall_states = wall_states;
         self.omega_scratch = omega_scratch;
         self.pair_force = pair_force;
-        let acc = acc?;
+        self.pair_roll = pair_roll;
+        self.next_state = old_state;
+        self.next_active = old_active;
+        let outcome = outcome?;
+        if any_local || outcome.is_some() {
+            self.pairs.local.clear();
+            self.pairs.local.resize(np, false);
+        }
+        if let Some(o) = outcome {
+            impact_substeps = o.substeps;
+            for (&k, (st, act)) in impact_set.pairs.iter().zip(o.states) {
+                self.pairs.state[k] = st;
+                self.pairs.active[k] = act;
+                self.pairs.local[k] = act;
+            }
+        }
+        let inv_dt = 1.0 / dt;
         let report = DemStepReport {
             events: acc.events,
             grain_contacts: touching,
@@ -578,12 +739,28 @@ impl DemSolver {
             substepped_grains: acc.substepped,
             max_substeps: acc.max_substeps,
             rebuilt,
+            impact_grains: impact_set.grains.len(),
+            impact_substeps,
+            wall_loads: acc
+                .loads
+                .iter()
+                .map(|l| WallLoad {
+                    force: l.force * inv_dt,
+                    torque: l.torque * inv_dt,
+                })
+                .collect(),
         };
         self.steps += 1;
         Ok(report)
     }
 
-    /// Evaluates pair `k`; returns (limit measure q, Rayleigh time, touching count).
+    /// Evaluates pair `k` at the start of a step of `dt` [s]; returns its `PairOutcome`.
+    /// A pair is an impact (left to `substep_impacts`) when it is not touching but can touch
+    /// within the step at a speed whose contact-time limit is below `dt`, or when it is a
+    /// touching impact that was sub-stepped at the last step (`PairList::local`) and still needs
+    /// a step below `dt`; `x10` is (dt / (contact_time_fraction c))^10, the threshold on q^2.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn eval_pair(
         &self,
         g: &Grains,
@@ -591,8 +768,10 @@ impl DemSolver {
         st: &mut ContactState,
         pf: &mut PairForce,
         act: &mut bool,
+        roll_out: &mut DVec3,
         dt: f64,
-    ) -> (Q2, f64, usize) {
+        x10: f64,
+    ) -> PairOutcome {
         let (i, j) = (self.pairs.i[k] as usize, self.pairs.j[k] as usize);
         let d = g.position[i] - g.position[j];
         let (ri, rj) = (g.radius[i], g.radius[j]);
@@ -601,26 +780,70 @@ impl DemSolver {
         if dist2 >= sum * sum {
             // Not touching: only the flag is written (state and force are ignored when unset).
             *act = false;
-            // Not touching: it limits the step only if it can touch within this step.
+            // Not touching: it matters only if it can touch within this step.
             let dvd = (g.velocity[i] - g.velocity[j]).dot(d);
             if dvd >= 0.0 {
-                return (Q2::NONE, f64::INFINITY, 0);
+                return PairOutcome::FREE;
             }
             let dist = dist2.sqrt();
             let v_app = -dvd / dist;
             if dist - sum > v_app * dt {
-                return (Q2::NONE, f64::INFINITY, 0);
+                return PairOutcome::FREE;
             }
             let (q, tr) = self.pair_limit(g, i, j);
-            return (q, tr, 0);
+            if q.exceeds(x10) {
+                return PairOutcome::IMPACT;
+            }
+            return PairOutcome {
+                q,
+                tr,
+                touching: 0,
+                impact: false,
+            };
         }
-        *st = if self.pairs.active[k] {
+        let was = self.pairs.active[k];
+        *st = if was {
             self.pairs.state[k]
         } else {
             ContactState::default()
         };
         *act = true;
-        let dist = dist2.sqrt();
+        let local = was && self.pairs.local.get(k).copied().unwrap_or(false);
+        let (q, f) = self.eval_touching(g, i, j, st, roll_out, dt);
+        *pf = f;
+        let tr = self.rayleigh_pair(g, i, j);
+        if local && (q.exceeds(x10) || self.config.rayleigh_fraction.is_some_and(|fr| dt > fr * tr))
+        {
+            return PairOutcome {
+                touching: 1,
+                ..PairOutcome::IMPACT
+            };
+        }
+        PairOutcome {
+            q,
+            tr,
+            touching: 1,
+            impact: false,
+        }
+    }
+
+    /// The contact of touching grains i and j over `dt` [s]: advances `st`, returns the step
+    /// limit measure and the pair force (and writes the rolling torque on grain i to `roll_out`
+    /// when rolling resistance is on).
+    #[inline(always)]
+    fn eval_touching(
+        &self,
+        g: &Grains,
+        i: usize,
+        j: usize,
+        st: &mut ContactState,
+        roll_out: &mut DVec3,
+        dt: f64,
+    ) -> (Q2, PairForce) {
+        let d = g.position[i] - g.position[j];
+        let (ri, rj) = (g.radius[i], g.radius[j]);
+        let sum = ri + rj;
+        let dist = d.length();
         let n = if dist > 0.0 {
             d * (1.0 / dist)
         } else {
@@ -638,12 +861,15 @@ impl DemSolver {
         }
         let p = self.props(g.material[i], g.material[j]);
         let (mi, mj) = (g.mass[i], g.mass[j]);
+        // R* and m* with one division.
+        let msum = mi + mj;
+        let inv = 1.0 / (sum * msum);
         let input = ContactInput {
             normal: n,
             overlap: sum - dist,
             rel_velocity: rel,
-            r_star: ri * rj / sum,
-            m_star: mi * mj / (mi + mj),
+            r_star: ri * rj * msum * inv,
+            m_star: mi * mj * sum * inv,
             e_star: p.e_star,
             g_star: p.g_star,
             yield_pressure: p.yield_pressure,
@@ -657,27 +883,23 @@ impl DemSolver {
             p.e_star,
             input.m_star * vn * vn + 2.0 * out.hertz_energy,
         );
-        let tr = self.rayleigh_pair(g, i, j);
-        let mut res = PairForce {
+        let mut pf = PairForce {
             f: out.force,
-            ..Default::default()
+            nxf: DVec3::ZERO,
         };
         if let Some(w) = omega {
-            let nxf = n.cross(out.tangential);
-            res.ti = -ri * nxf;
-            res.tj = -rj * nxf;
+            pf.nxf = n.cross(out.tangential);
             if let Some(roll) = self.config.contact.rolling {
                 let wr = w[i] - w[j];
                 let l = wr.length();
-                if l > 0.0 {
-                    let tr = -roll.coefficient * out.normal_force * input.r_star * (wr / l);
-                    res.ti += tr;
-                    res.tj -= tr;
-                }
+                *roll_out = if l > 0.0 {
+                    -roll.coefficient * out.normal_force * input.r_star * (wr / l)
+                } else {
+                    DVec3::ZERO
+                };
             }
         }
-        *pf = res;
-        (q, tr, 1)
+        (q, pf)
     }
 
     /// Integrates grain `i` over `dt` with the non-wall force `f` [N] and torque `t` [N m] held
@@ -698,6 +920,9 @@ impl DemSolver {
         t: DVec3,
         time: f64,
         dt: f64,
+        events: &mut Vec<WallContactEvent>,
+        loads: &mut [WallLoad],
+        hits: &mut Vec<(usize, WallHit)>,
     ) -> Result<GrainOut, DemError> {
         let m = gv.mass;
         let r = gv.radius;
@@ -739,13 +964,11 @@ impl DemSolver {
                     *w_out = w + alpha_other * dt;
                 }
                 return Ok(GrainOut {
-                    events: Vec::new(),
                     substeps: 1,
                     wall_contacts: 0,
                 });
             }
         }
-        let mut events = Vec::new();
         for s in states.iter_mut() {
             s.slid = 0.0;
             s.impulse = 0.0;
@@ -754,7 +977,6 @@ impl DemSolver {
         let mut touched = 0usize;
         let mut elapsed = 0.0;
         let mut substeps = 0usize;
-        let mut hits: Vec<(usize, WallHit)> = Vec::new();
         let frac = self.config.contact_time_fraction;
         let gm = gv.material;
         while elapsed < dt {
@@ -773,22 +995,35 @@ impl DemSolver {
                 };
                 let p = self.props(gm, wall.material());
                 let overlap = r - hit.distance;
+                // frac t_c < dt_s  <=>  (dt_s / (frac c))^5 r E*^2 v < m^2, tested without
+                // a power; the fifth root is taken only where the contact time limits.
+                let lim = frac * CONTACT_TIME_COEFF;
+                let x = dt_s / lim;
+                let x2 = x * x;
+                let x5 = x2 * x2 * x * r * p.e_star * p.e_star;
                 if overlap > 0.0 {
                     let vn = (v - hit.velocity).dot(hit.normal);
                     let kk = 4.0 / 3.0 * p.e_star * r.sqrt();
                     let v2 = vn * vn + 0.8 * kk * overlap * overlap * overlap.sqrt() / m;
                     if v2 > 0.0 {
-                        let tc = CONTACT_TIME_COEFF
-                            * (m * m / (r * p.e_star * p.e_star * v2.sqrt())).powf(0.2);
-                        dt_s = dt_s.min(frac * tc);
+                        let ve = v2.sqrt();
+                        if x5 * ve > m * m {
+                            let tc = (m * m / (r * p.e_star * p.e_star * ve)).powf(0.2);
+                            dt_s = dt_s.min(lim * tc);
+                        }
                     }
                 } else {
                     let closing = speed + wall_speed;
                     if closing > 0.0 {
                         let gap = -overlap;
-                        let tc = CONTACT_TIME_COEFF
-                            * (m * m / (r * p.e_star * p.e_star * closing)).powf(0.2);
-                        dt_s = dt_s.min((gap / closing).max(frac * tc));
+                        if gap < closing * dt_s {
+                            let step = if x5 * closing > m * m {
+                                lim * (m * m / (r * p.e_star * p.e_star * closing)).powf(0.2)
+                            } else {
+                                dt_s
+                            };
+                            dt_s = dt_s.min((gap / closing).max(step));
+                        }
                     }
                 }
                 hits.push((k, hit));
@@ -808,10 +1043,10 @@ impl DemSolver {
                 }
                 let s = states.remove(idx);
                 let hv = walls[wk].velocity_at(s.point);
-                push_end_events(&mut events, &s, gv, now, v - hv);
+                push_end_events(events, &s, gv, now, v - hv);
             }
             let (mut fw, mut tw) = (DVec3::ZERO, DVec3::ZERO);
-            for (k, hit) in &hits {
+            for (k, hit) in hits.iter() {
                 let overlap = r - hit.distance;
                 if overlap <= 0.0 {
                     continue;
@@ -872,19 +1107,24 @@ impl DemSolver {
                 s.impulse += out.normal_force * dt_s;
                 s.in_contact += dt_s;
                 fw += out.force;
-                if rotation {
-                    tw -= r * n.cross(out.tangential);
-                    if let Some(roll) = self.config.contact.rolling {
-                        let w_wall = match wall {
-                            WallRef::Plane(_) => DVec3::ZERO,
-                            WallRef::Mesh { body, .. } => body.angular_velocity,
-                        };
-                        let wr = w - w_wall;
-                        let l = wr.length();
-                        if l > 0.0 {
-                            tw -= roll.coefficient * out.normal_force * r * (wr / l);
-                        }
+                // Torque of this contact on the grain about its centre.
+                let mut tc = -r * n.cross(out.tangential);
+                if rotation && let Some(roll) = self.config.contact.rolling {
+                    let w_wall = match wall {
+                        WallRef::Plane(_) => DVec3::ZERO,
+                        WallRef::Mesh { body, .. } => body.angular_velocity,
+                    };
+                    let wr = w - w_wall;
+                    let l = wr.length();
+                    if l > 0.0 {
+                        tc -= roll.coefficient * out.normal_force * r * (wr / l);
                     }
+                }
+                if rotation {
+                    tw += tc;
+                }
+                if let Some(load) = loads.get_mut(*k) {
+                    load.add_reaction(x, out.force, tc, dt_s);
                 }
             }
             v += (a_other + fw / m) * dt_s;
@@ -914,7 +1154,6 @@ impl DemSolver {
             *w_out = w;
         }
         Ok(GrainOut {
-            events,
             substeps,
             wall_contacts: touched,
         })

@@ -169,10 +169,13 @@ fn step_above_contact_limit_is_rejected_with_the_limit() {
     .unwrap();
     let mut g = Grains::new();
     g.push_sphere(DVec3::ZERO, DVec3::X, 1e-3, 0, &[m]).unwrap();
-    g.push_sphere(DVec3::X * 2.000_001e-3, -DVec3::X, 1e-3, 0, &[m])
+    // Touching (overlap 1e-8 m, a contact that exists at the start of the step: approaching
+    // pairs not yet touching are sub-stepped as predicted impacts instead, test `grain_impacts`).
+    g.push_sphere(DVec3::X * (2e-3 - 1e-8), -DVec3::X, 1e-3, 0, &[m])
         .unwrap();
     let limit = s.stable_dt(&mut g).unwrap();
-    // The limit is 0.1 of the Hertz contact time at the 2 m/s approach speed.
+    // The limit is 0.1 of the Hertz contact time at the 2 m/s approach speed (the overlap's
+    // elastic energy changes v_eq by 1e-10 relative).
     let mstar = 0.5 * g.mass[0];
     let es = 0.5 * 5e7 / (1.0 - 0.0625);
     let tc = grit_dem::hertz::contact_time(mstar, 5e-4, es, 2.0);
