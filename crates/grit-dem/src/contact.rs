@@ -46,6 +46,9 @@ pub enum Damping {
     },
     /// Viscoelastic Hertz damping (Tsuji et al. 1992 form) F_d = alpha sqrt(m* K) delta^(1/4)
     /// delta_dot, with alpha found numerically so the rebound restitution IS `restitution`.
+    /// With a tangential spring, the spring is damped with the same alpha:
+    /// F_t = -k_t xi - alpha sqrt(m* k_t) v_t (then capped at the Coulomb limit), i.e. a
+    /// tangential damping ratio alpha/2.
     Viscoelastic {
         /// Restitution coefficient delivered, in [0, 1] (values below 1e-3 act as 1e-3).
         restitution: f64,
@@ -271,7 +274,15 @@ impl PreparedContact {
                 }
                 xi += vt * dt;
                 let kt = 8.0 * c.g_star * s;
-                let mut ft = -kt * xi;
+                // Tangential damping with the normal law's coefficient (Tsuji et al. 1992):
+                // eta_t = alpha sqrt(m* k_t), as eta_n = alpha sqrt(m* K delta^(1/2)).
+                let eta = match self.damping {
+                    PreparedDamping::Viscoelastic(alpha) if alpha > 0.0 => {
+                        alpha * (c.m_star * kt).sqrt()
+                    }
+                    _ => 0.0,
+                };
+                let mut ft = -kt * xi - eta * vt;
                 let limit = t.friction * fn_total;
                 let mag2 = ft.length_squared();
                 let mut slip = 0.0;
@@ -282,7 +293,12 @@ impl PreparedContact {
                     } else {
                         DVec3::ZERO
                     };
-                    xi = if kt > 0.0 { -ft / kt } else { DVec3::ZERO };
+                    // The spring keeps the part of the capped force the damper does not carry.
+                    xi = if kt > 0.0 {
+                        -(ft + eta * vt) / kt
+                    } else {
+                        DVec3::ZERO
+                    };
                     slip = vt.length() * dt;
                 }
                 state.xi = xi;
