@@ -17,6 +17,7 @@ pub use columns::{ColumnData, StateColumn, StateColumns, StateError};
 use super::{DemSolver, WallContact};
 use crate::contact::ContactState;
 use crate::grains::Grains;
+use crate::pair_list::PairList;
 use glam::DVec3;
 
 /// `Option<u32>` as u64 (`None` = `u64::MAX`).
@@ -57,6 +58,7 @@ impl DemSolver {
             .collect();
         put_contact_states(&mut c, "pairs/state", &live);
         c.put_bool("pairs/active", &p.active);
+        c.put_bool("pairs/local", &p.local);
         c.put_u64(
             "pairs/start",
             p.start.iter().map(|v| u64::from(*v)).collect(),
@@ -67,6 +69,7 @@ impl DemSolver {
         );
         c.put_vec3("pairs/built_at", &p.built_at);
         c.put_f64("pairs/skin", vec![p.skin]);
+        c.put_f64("pairs/reach", p.reach.clone());
         c.put_u64("pairs/layout", vec![p.layout]);
         c.put_bool("pairs/valid", &[p.valid]);
         // Wall contact histories, CSR by grain slot.
@@ -139,10 +142,12 @@ impl DemSolver {
         let hi = c.u64("pairs/key_high", Some(np))?;
         let pstate = contact_states(c, "pairs/state", np)?;
         let pactive = c.bools("pairs/active", Some(np))?;
+        let local = c.bools("pairs/local", None)?;
         let pstart = c.narrow::<u32>("pairs/start", None)?;
         let entries = c.narrow::<u32>("pairs/entries", None)?;
         let built_at = c.vec3("pairs/built_at", None)?;
         let skin = c.scalar_f64("pairs/skin")?;
+        let reach = c.f64("pairs/reach", None)?;
         let playout = c.scalar_u64("pairs/layout")?;
         let valid = c.bools("pairs/valid", Some(1))?[0];
         for (name, v) in [("pairs/i", &pi), ("pairs/j", &pj)] {
@@ -214,18 +219,23 @@ impl DemSolver {
         grains.angular_velocity = angular_velocity;
         grains.next_id = next_id;
         grains.layout_version = layout_version;
-        let p = &mut self.pairs;
-        p.i = pi;
-        p.j = pj;
-        p.key = lo.into_iter().zip(hi).collect();
-        p.state = pstate;
-        p.active = pactive;
-        p.start = pstart;
-        p.entries = entries;
-        p.built_at = built_at;
-        p.skin = skin;
-        p.layout = playout;
-        p.valid = valid;
+        // A literal without `..`: a field added to the list fails to compile here until it is
+        // saved too.
+        self.pairs = PairList {
+            i: pi,
+            j: pj,
+            key: lo.into_iter().zip(hi).collect(),
+            state: pstate,
+            active: pactive,
+            local,
+            start: pstart,
+            entries,
+            built_at,
+            skin,
+            reach,
+            layout: playout,
+            valid,
+        };
         self.wall_states = wall_states;
         self.wall_ids = wall_ids;
         self.wall_layout = wlayout_set.then_some(wlayout);

@@ -30,6 +30,10 @@ pub struct OutputSpec {
     pub every: f64,
     /// Output file, relative to the run folder.
     pub file: String,
+    /// Checkpoint interval [s] (checkpoints are written at the first snapshot at or after each
+    /// multiple, and at the end); `None`: at every snapshot.
+    #[serde(default)]
+    pub checkpoint_every: Option<f64>,
 }
 
 /// Limits a scene must stay under (checked by `Scene::validate` against `Scene::derived`).

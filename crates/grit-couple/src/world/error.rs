@@ -39,6 +39,8 @@ pub enum WorldError {
         /// The time asked for [s].
         asked: f64,
     },
+    /// A checkpoint could not be restored: see the message for what to do.
+    Restore(crate::world::RestoreError),
 }
 
 impl std::fmt::Display for WorldError {
@@ -56,6 +58,7 @@ impl std::fmt::Display for WorldError {
             WorldError::Dem(m) => write!(f, "DEM: {m}"),
             WorldError::Wear { body, message } => write!(f, "wear on \"{body}\": {message}"),
             WorldError::Emitter { index, message } => write!(f, "emitters[{index}]: {message}"),
+            WorldError::Restore(e) => write!(f, "{e}"),
             WorldError::TimeInPast { now, asked } => {
                 write!(
                     f,

@@ -10,6 +10,7 @@
 //! so results do not depend on the thread count.
 
 mod build;
+mod checkpoint;
 mod error;
 mod stats;
 
@@ -23,6 +24,9 @@ use grit_sph::{Fluid, SphSolver, WallSet};
 use grit_wear::{Impact, WearLedger};
 use rayon::prelude::*;
 
+pub use checkpoint::{
+    CHECKPOINT_FORMAT, GRIT_VERSION, RestoreError, WorldCheckpoint, scene_fingerprint,
+};
 pub use error::WorldError;
 pub use stats::StepStats;
 
