@@ -216,12 +216,17 @@ impl Grains {
         // Fast pass without early exit (vectorises); the detailed loop below runs only to name
         // the first bad value.
         let mut ok = true;
-        for i in 0..n {
-            let (r, m) = (self.radius[i], self.mass[i]);
-            let (x, v) = (self.position[i], self.velocity[i]);
-            ok &= (r > 0.0) & (r < f64::INFINITY) & (m > 0.0) & (m < f64::INFINITY);
+        for ((((r, m), x), v), mat) in self
+            .radius
+            .iter()
+            .zip(&self.mass)
+            .zip(&self.position)
+            .zip(&self.velocity)
+            .zip(&self.material)
+        {
+            ok &= (*r > 0.0) & (*r < f64::INFINITY) & (*m > 0.0) & (*m < f64::INFINITY);
             ok &= x.is_finite() & v.is_finite();
-            ok &= (self.material[i] as usize) < materials;
+            ok &= (*mat as usize) < materials;
         }
         if ok {
             return Ok(());

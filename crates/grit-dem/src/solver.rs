@@ -390,6 +390,7 @@ impl DemSolver {
     }
 
     /// Smaller Rayleigh time of the two grains of a touching pair [s] (infinite when unused).
+    #[inline(always)]
     fn rayleigh_pair(&self, g: &Grains, i: usize, j: usize) -> f64 {
         if self.config.rayleigh_fraction.is_none() {
             return f64::INFINITY;
@@ -936,19 +937,26 @@ impl DemSolver {
         let alpha_other = t / inertia;
         // Fast path: no wall contact to continue and no plane within reach of this step.
         if states.is_empty() {
-            let speed = v.length() + a_other.length() * dt;
             let clear = walls.iter().zip(plane_speed).all(|(wall, ws)| match wall {
                 WallRef::Plane(p) => {
-                    let reach = r + (speed + ws) * dt * 1.000_001 + 1e-12 * r;
+                    // The step moves the centre along the normal by (v.n + a.n dt) dt: bound
+                    // the motion towards each face by its approaching parts.
+                    let (vn, an) = (v.dot(p.normal), a_other.dot(p.normal));
+                    let margin = r + 1e-12 * r;
+                    let toward = ((-vn).max(0.0) + (-an).max(0.0) * dt + ws) * dt * 1.000_001;
                     let s = (x - p.point).dot(p.normal);
                     match p.thickness {
-                        None => s >= reach,
-                        Some(th) => s >= reach || -th - s >= reach,
+                        None => s >= margin + toward,
+                        Some(th) => {
+                            let away = (vn.max(0.0) + an.max(0.0) * dt + ws) * dt * 1.000_001;
+                            s >= margin + toward || -th - s >= margin + away
+                        }
                     }
                 }
                 WallRef::Mesh { body, .. } => {
                     // Clear when the body's bounding box (body frame) is out of reach.
                     let (lo, hi) = body.mesh.bounding_box();
+                    let speed = v.length() + a_other.length() * dt;
                     let reach =
                         r + (speed + body.point_velocity(x).length()) * dt * 1.000_001 + 1e-12 * r;
                     let pb = body.to_body(x);
