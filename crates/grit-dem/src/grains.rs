@@ -193,6 +193,12 @@ impl Grains {
 
     /// Checks array lengths and every value; errors name the grain and the value.
     pub fn validate(&self, materials: usize) -> Result<(), DemError> {
+        self.validate_lengths()?;
+        self.validate_values(materials)
+    }
+
+    /// Checks that every array has one entry per grain; the error names the array.
+    pub fn validate_lengths(&self) -> Result<(), DemError> {
         let n = self.len();
         let check = |field, len| {
             if len != n {
@@ -213,6 +219,12 @@ impl Grains {
         if let Some(w) = &self.angular_velocity {
             check("angular_velocity", w.len())?;
         }
+        Ok(())
+    }
+
+    /// Checks every value (arrays of equal length assumed); errors name the grain and value.
+    fn validate_values(&self, materials: usize) -> Result<(), DemError> {
+        let n = self.len();
         // Fast pass without early exit (vectorises); the detailed loop below runs only to name
         // the first bad value.
         let mut ok = true;

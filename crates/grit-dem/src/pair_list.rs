@@ -71,14 +71,55 @@ impl PairList {
             .any(|a| {
                 let e = if per_grain { self.reach[a] } else { half };
                 let d2 = (grains.position[a] - self.built_at[a]).length_squared();
-                let s = if dt > 0.0 {
-                    grains.velocity[a].length() * dt
-                } else {
-                    0.0
-                };
-                // |x - x_build| + |v| dt > e
+                let s2 = grains.velocity[a].length_squared() * dt * dt;
+                // |x - x_build| + |v| dt > e; (a + b)^2 <= 2 (a^2 + b^2) settles most grains
+                // without a square root.
+                if 2.0 * (d2 + s2) <= e * e {
+                    return false;
+                }
+                let s = s2.sqrt();
                 e <= s || d2 > (e - s) * (e - s)
             })
+    }
+
+    /// One pass over grains whose arrays have equal lengths (`Grains::validate_lengths`):
+    /// (every radius, mass, position, velocity and material index valid, largest radius [m],
+    /// some grain outran its reach for a step of `dt` [s] as in `needs_rebuild`). Fixed chunks,
+    /// so the same for any thread count.
+    pub fn scan(&self, grains: &Grains, materials: usize, skin: f64, dt: f64) -> (bool, f64, bool) {
+        let n = grains.len();
+        let built = self.built_at.len() == n;
+        let per_grain = self.reach.len() == n;
+        let half = 0.5 * skin;
+        let parts: Vec<(bool, f64, bool)> = (0..n.div_ceil(REBUILD_CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let lo = c * REBUILD_CHUNK;
+                let hi = (lo + REBUILD_CHUNK).min(n);
+                let (mut ok, mut r_max, mut out) = (true, 0.0f64, false);
+                for a in lo..hi {
+                    let (r, m) = (grains.radius[a], grains.mass[a]);
+                    let (x, v) = (grains.position[a], grains.velocity[a]);
+                    ok &= (r > 0.0) & (r < f64::INFINITY) & (m > 0.0) & (m < f64::INFINITY);
+                    ok &= x.is_finite() & v.is_finite();
+                    ok &= (grains.material[a] as usize) < materials;
+                    r_max = r_max.max(r);
+                    if built && !out {
+                        let e = if per_grain { self.reach[a] } else { half };
+                        let d2 = (x - self.built_at[a]).length_squared();
+                        let s2 = v.length_squared() * dt * dt;
+                        if 2.0 * (d2 + s2) > e * e {
+                            let s = s2.sqrt();
+                            out = e <= s || d2 > (e - s) * (e - s);
+                        }
+                    }
+                }
+                (ok, r_max, out)
+            })
+            .collect();
+        parts.into_iter().fold((true, 0.0, false), |a, b| {
+            (a.0 & b.0, a.1.max(b.1), a.2 | b.2)
+        })
     }
 
     /// Rebuilds the list, carrying the histories of surviving pairs over by id.

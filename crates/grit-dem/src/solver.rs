@@ -155,6 +155,53 @@ impl Q2 {
     }
 }
 
+/// The walls of a step as the grain integrator reads them: each plane's speed, and when every
+/// wall is a plane, the planes as (unit normal, offset n.point, speed, thickness or -1).
+struct WallCtx {
+    plane_speed: Vec<f64>,
+    planes: Vec<FastPlane>,
+    all_planes: bool,
+}
+
+/// A plane wall reduced to what the free-flight test needs.
+struct FastPlane {
+    normal: DVec3,
+    offset: f64,
+    speed: f64,
+    thickness: f64,
+}
+
+impl WallCtx {
+    /// From walls whose plane normals are unit length.
+    fn new(unit_walls: &[WallRef]) -> Self {
+        let plane_speed = unit_walls
+            .iter()
+            .map(|w| match w {
+                WallRef::Plane(p) => p.velocity.length(),
+                WallRef::Mesh { .. } => 0.0,
+            })
+            .collect();
+        let planes = unit_walls
+            .iter()
+            .filter_map(|w| match w {
+                WallRef::Plane(p) => Some(FastPlane {
+                    normal: p.normal,
+                    offset: p.point.dot(p.normal),
+                    speed: p.velocity.length(),
+                    thickness: p.thickness.unwrap_or(-1.0),
+                }),
+                WallRef::Mesh { .. } => None,
+            })
+            .collect::<Vec<_>>();
+        let all_planes = planes.len() == unit_walls.len();
+        Self {
+            plane_speed,
+            planes,
+            all_planes,
+        }
+    }
+}
+
 /// What the pair pass learned of one pair.
 #[derive(Debug, Clone, Copy)]
 struct PairOutcome {
@@ -298,11 +345,6 @@ impl DemSolver {
         self.pair_props[a as usize * self.materials.len() + b as usize]
     }
 
-    fn skin_abs(&self, grains: &Grains) -> f64 {
-        let r_max = grains.radius.iter().copied().fold(0.0, f64::max);
-        (self.config.skin * r_max).max(f64::MIN_POSITIVE)
-    }
-
     /// Validates the grains and brings the Verlet list up to date for a step of `dt` [s] (0
     /// when unknown).
     fn prepare(&mut self, grains: &mut Grains, dt: f64) -> Result<bool, DemError> {
@@ -310,9 +352,21 @@ impl DemSolver {
             grains.angular_velocity = Some(vec![DVec3::ZERO; grains.len()]);
         }
         // Every step: the arrays are public, so a caller may have changed any value in place.
-        grains.validate(self.materials.len())?;
-        let skin = self.skin_abs(grains);
-        if self.pairs.needs_rebuild(grains, skin, dt) {
+        // One fused pass checks the values, finds the largest radius and whether a grain
+        // outran its Verlet reach; the detailed check runs only to name a bad value.
+        grains.validate_lengths()?;
+        let nm = self.materials.len();
+        let (ok, r_max, outran) = self.pairs.scan(grains, nm, self.pairs.skin, dt);
+        if !ok {
+            grains.validate(nm)?;
+        }
+        let skin = (self.config.skin * r_max).max(f64::MIN_POSITIVE);
+        let p = &self.pairs;
+        let stale = !p.valid
+            || p.layout != grains.layout_version()
+            || p.built_at.len() != grains.len()
+            || p.skin != skin;
+        if stale || outran {
             self.pairs.rebuild(grains, skin, dt)?;
             return Ok(true);
         }
@@ -543,13 +597,7 @@ impl DemSolver {
         // place; events are concatenated in grain order (ordered reduction).
         let mut wall_states = std::mem::take(&mut self.wall_states);
         let unit_walls: Vec<WallRef> = walls.iter().map(|w| w.with_unit_normal()).collect();
-        let plane_speed: Vec<f64> = walls
-            .iter()
-            .map(|w| match w {
-                WallRef::Plane(p) => p.velocity.length(),
-                WallRef::Mesh { .. } => 0.0,
-            })
-            .collect();
+        let wall_ctx = WallCtx::new(&unit_walls);
         let mut omega_scratch = std::mem::take(&mut self.omega_scratch);
         let rotation = self.config.rotation;
         let acc = {
@@ -639,7 +687,7 @@ impl DemSolver {
                             w,
                             ws,
                             &unit_walls,
-                            &plane_speed,
+                            &wall_ctx,
                             f,
                             t,
                             time,
@@ -695,7 +743,7 @@ impl DemSolver {
                 grains,
                 &mut wall_states,
                 &unit_walls,
-                &plane_speed,
+                &wall_ctx,
                 external_force,
                 &pair_force,
                 &pair_roll,
@@ -907,7 +955,9 @@ impl DemSolver {
     /// constant, sub-stepping only while a wall is near: each sub-step is limited by the Hertz
     /// contact time at the current wall contact speed, and a free grain near a wall advances at
     /// most to the point where it could first touch it (conservative advancement), so no grain
-    /// passes through a wall however fast it moves.
+    /// passes through a wall however fast it moves. The free-flight case (no wall contact to
+    /// continue, no wall within reach of the step) is inlined; the rest is `advance_near_walls`.
+    #[inline(always)]
     fn advance_grain(
         &self,
         gv: &GrainView,
@@ -916,7 +966,104 @@ impl DemSolver {
         w_out: &mut DVec3,
         states: &mut Vec<WallContact>,
         walls: &[WallRef],
-        plane_speed: &[f64],
+        ctx: &WallCtx,
+        f: DVec3,
+        t: DVec3,
+        time: f64,
+        dt: f64,
+        events: &mut Vec<WallContactEvent>,
+        loads: &mut [WallLoad],
+        hits: &mut Vec<(usize, WallHit)>,
+    ) -> Result<GrainOut, DemError> {
+        let m = gv.mass;
+        let r = gv.radius;
+        let inertia = 0.4 * m * r * r;
+        let x = *x_out;
+        let mut v = *v_out;
+        let rotation = self.config.rotation;
+        let w = if rotation { *w_out } else { DVec3::ZERO };
+        let a_other = f / m;
+        let alpha_other = t / inertia;
+        // Fast path: no wall contact to continue and no plane within reach of this step.
+        if states.is_empty() {
+            let clear = if ctx.all_planes {
+                ctx.planes.iter().all(|p| {
+                    // The step moves the centre along the normal by (v.n + a.n dt) dt: bound
+                    // the motion towards each face by its approaching parts.
+                    let (vn, an) = (v.dot(p.normal), a_other.dot(p.normal));
+                    let margin = r + 1e-12 * r;
+                    let toward = ((-vn).max(0.0) + (-an).max(0.0) * dt + p.speed) * dt * 1.000_001;
+                    let s = x.dot(p.normal) - p.offset;
+                    s >= margin + toward
+                        || (p.thickness >= 0.0 && {
+                            let away = (vn.max(0.0) + an.max(0.0) * dt + p.speed) * dt * 1.000_001;
+                            -p.thickness - s >= margin + away
+                        })
+                })
+            } else {
+                walls
+                    .iter()
+                    .zip(&ctx.plane_speed)
+                    .all(|(wall, ws)| match wall {
+                        WallRef::Plane(p) => {
+                            // The step moves the centre along the normal by (v.n + a.n dt) dt: bound
+                            // the motion towards each face by its approaching parts.
+                            let (vn, an) = (v.dot(p.normal), a_other.dot(p.normal));
+                            let margin = r + 1e-12 * r;
+                            let toward =
+                                ((-vn).max(0.0) + (-an).max(0.0) * dt + ws) * dt * 1.000_001;
+                            let s = (x - p.point).dot(p.normal);
+                            match p.thickness {
+                                None => s >= margin + toward,
+                                Some(th) => {
+                                    let away =
+                                        (vn.max(0.0) + an.max(0.0) * dt + ws) * dt * 1.000_001;
+                                    s >= margin + toward || -th - s >= margin + away
+                                }
+                            }
+                        }
+                        WallRef::Mesh { body, .. } => {
+                            // Clear when the body's bounding box (body frame) is out of reach.
+                            let (lo, hi) = body.mesh.bounding_box();
+                            let speed = v.length() + a_other.length() * dt;
+                            let reach = r
+                                + (speed + body.point_velocity(x).length()) * dt * 1.000_001
+                                + 1e-12 * r;
+                            let pb = body.to_body(x);
+                            let out = (lo - pb).max(DVec3::ZERO).max(pb - hi);
+                            out.length_squared() >= reach * reach
+                        }
+                    })
+            };
+            if clear {
+                v += a_other * dt;
+                *v_out = v;
+                *x_out = x + v * dt;
+                if rotation {
+                    *w_out = w + alpha_other * dt;
+                }
+                return Ok(GrainOut {
+                    substeps: 1,
+                    wall_contacts: 0,
+                });
+            }
+        }
+        self.advance_near_walls(
+            gv, x_out, v_out, w_out, states, walls, ctx, f, t, time, dt, events, loads, hits,
+        )
+    }
+
+    /// `advance_grain` for a grain with a wall contact or a wall within reach of the step.
+    #[inline(never)]
+    fn advance_near_walls(
+        &self,
+        gv: &GrainView,
+        x_out: &mut DVec3,
+        v_out: &mut DVec3,
+        w_out: &mut DVec3,
+        states: &mut Vec<WallContact>,
+        walls: &[WallRef],
+        ctx: &WallCtx,
         f: DVec3,
         t: DVec3,
         time: f64,
@@ -935,48 +1082,6 @@ impl DemSolver {
         let mut w = if rotation { *w_out } else { DVec3::ZERO };
         let a_other = f / m;
         let alpha_other = t / inertia;
-        // Fast path: no wall contact to continue and no plane within reach of this step.
-        if states.is_empty() {
-            let clear = walls.iter().zip(plane_speed).all(|(wall, ws)| match wall {
-                WallRef::Plane(p) => {
-                    // The step moves the centre along the normal by (v.n + a.n dt) dt: bound
-                    // the motion towards each face by its approaching parts.
-                    let (vn, an) = (v.dot(p.normal), a_other.dot(p.normal));
-                    let margin = r + 1e-12 * r;
-                    let toward = ((-vn).max(0.0) + (-an).max(0.0) * dt + ws) * dt * 1.000_001;
-                    let s = (x - p.point).dot(p.normal);
-                    match p.thickness {
-                        None => s >= margin + toward,
-                        Some(th) => {
-                            let away = (vn.max(0.0) + an.max(0.0) * dt + ws) * dt * 1.000_001;
-                            s >= margin + toward || -th - s >= margin + away
-                        }
-                    }
-                }
-                WallRef::Mesh { body, .. } => {
-                    // Clear when the body's bounding box (body frame) is out of reach.
-                    let (lo, hi) = body.mesh.bounding_box();
-                    let speed = v.length() + a_other.length() * dt;
-                    let reach =
-                        r + (speed + body.point_velocity(x).length()) * dt * 1.000_001 + 1e-12 * r;
-                    let pb = body.to_body(x);
-                    let out = (lo - pb).max(DVec3::ZERO).max(pb - hi);
-                    out.length_squared() >= reach * reach
-                }
-            });
-            if clear {
-                v += a_other * dt;
-                *v_out = v;
-                *x_out = x + v * dt;
-                if rotation {
-                    *w_out = w + alpha_other * dt;
-                }
-                return Ok(GrainOut {
-                    substeps: 1,
-                    wall_contacts: 0,
-                });
-            }
-        }
         for s in states.iter_mut() {
             s.slid = 0.0;
             s.impulse = 0.0;
@@ -994,7 +1099,7 @@ impl DemSolver {
             let mut dt_s = remaining;
             for (k, wall) in walls.iter().enumerate() {
                 let wall_speed = match wall {
-                    WallRef::Plane(_) => plane_speed[k],
+                    WallRef::Plane(_) => ctx.plane_speed[k],
                     WallRef::Mesh { body, .. } => body.point_velocity(x).length(),
                 };
                 let reach = r + (speed + wall_speed) * remaining * 1.000_001 + 1e-12 * r;
