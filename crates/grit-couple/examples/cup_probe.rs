@@ -72,5 +72,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             next += 1e-3;
         }
     })?;
+    // Where the fluid is at the end: per 2 mm radial bin, the count, mean height and mean speed.
+    if let Some(f) = world.fluid() {
+        let mut bins = [(0usize, 0.0f64, 0.0f64); 16];
+        for (p, v) in f.position.iter().zip(&f.velocity) {
+            let k = ((p.truncate().length() / 2e-3) as usize).min(15);
+            bins[k].0 += 1;
+            bins[k].1 += p.z;
+            bins[k].2 += v.length();
+        }
+        for (k, (n, z, v)) in bins.iter().enumerate() {
+            if *n > 0 {
+                let m = *n as f64;
+                println!(
+                    "r {:>2}-{:>2} mm: {n:>5} particles, mean z {:.2} mm, mean speed {:.2} m/s",
+                    2 * k,
+                    2 * k + 2,
+                    z / m * 1e3,
+                    v / m
+                );
+            }
+        }
+    }
     Ok(())
 }

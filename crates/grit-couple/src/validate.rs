@@ -357,9 +357,6 @@ impl Scene {
         }
         p.non_negative("grains.contact.friction", friction, "friction coefficient");
         if self.fluid.is_some() {
-            if self.coupling.wet_restitution != crate::scene::WetRestitutionChoice::Dry {
-                p.push("coupling.wet_restitution", "the wet restitution is not applied by the world loop yet (grit-dem takes one restitution per contact model)", "use Dry; coupling::wet_restitution computes the Legendre 2006 value for post-processing");
-            }
             if self.coupling.regime == crate::scene::RegimeChoice::Resolved {
                 p.push(
                     "coupling.regime",

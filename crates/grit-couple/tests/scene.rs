@@ -178,11 +178,16 @@ fn missing_wall_strength_is_flagged() {
 fn unavailable_model_choices_are_flagged() {
     let mut s = plate();
     s.fluid.as_mut().unwrap().kernel = KernelChoice::CubicSpline;
-    s.coupling.wet_restitution = WetRestitutionChoice::Legendre2006;
     s.coupling.regime = RegimeChoice::Resolved;
     assert_flags(&s, "fluid.kernel");
-    assert_flags(&s, "coupling.wet_restitution");
     assert_flags(&s, "coupling.regime");
+    // The wet restitution is applied by the world loop (tests/wall_contacts.rs): accepted.
+    s.coupling.wet_restitution = WetRestitutionChoice::Legendre2006;
+    assert!(
+        s.validate(Path::new("."))
+            .err()
+            .is_none_or(|e| e.iter().all(|p| p.path != "coupling.wet_restitution"))
+    );
 }
 
 #[test]

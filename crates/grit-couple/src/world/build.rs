@@ -138,7 +138,10 @@ impl World {
                 ledger,
                 fluid_force: DVec3::ZERO,
                 triangle_fluid_force: vec![DVec3::ZERO; n_tri],
+                grain_force: DVec3::ZERO,
+                grain_torque: DVec3::ZERO,
                 impacts: 0,
+                sliding_records: 0,
             });
         }
 
@@ -348,6 +351,8 @@ impl World {
             grain_ledger,
             force_model,
             impacts: Vec::new(),
+            wet_onsets: Default::default(),
+            wet_rebounds: Vec::new(),
         };
         world.absorb(new_fluid, new_grains)?;
         Ok(world)

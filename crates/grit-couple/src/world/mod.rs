@@ -14,6 +14,7 @@ mod checkpoint;
 mod error;
 mod stats;
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use glam::DVec3;
@@ -21,7 +22,7 @@ use grit_dem::{DemSolver, Grains, WallEventKind, WallRef};
 use grit_kernels::{CellGrid, GridSpec, Kernel, WendlandC2};
 use grit_mesh::{Body, Motion};
 use grit_sph::{Fluid, SphSolver, WallSet};
-use grit_wear::{Impact, WearLedger};
+use grit_wear::{Impact, Sliding, WearLedger};
 use rayon::prelude::*;
 
 pub use checkpoint::{
@@ -35,11 +36,12 @@ use crate::coupling::interpolation::{
     FluidView, KernelNeighbour, gather_reactions, sample_fluid, spread_reaction,
 };
 use crate::coupling::regime::UNRESOLVED_MIN_H_OVER_D;
+use crate::coupling::wet_restitution::{impact_stokes, legendre_2006};
 use crate::derived::DerivedNumbers;
 use crate::emit::jet::JetEmitter;
 use crate::emit::mass_ledger::{MassLedger, quanta};
 use crate::emit::particles::{FluidParticles, GrainParticles};
-use crate::scene::{CouplingMode, Scene, TimeStepSpec};
+use crate::scene::{CouplingMode, Scene, TimeStepSpec, WetRestitutionChoice};
 
 /// Kernel sum below which a grain counts as out of the fluid (in air) and feels no fluid force.
 pub const MIN_FLUID_FRACTION: f64 = 0.1;
@@ -77,8 +79,38 @@ pub struct BodyState {
     pub fluid_force: DVec3,
     /// Fluid force per triangle in the last step [N], indexed by triangle id.
     pub triangle_fluid_force: Vec<DVec3>,
+    /// Grain contact force on the body, time-averaged over the last step [N] (grit-dem's wall
+    /// load, times the grains' mean parcel weight: exact when every parcel has the same weight).
+    pub grain_force: DVec3,
+    /// Grain contact torque on the body about its reference point (centre of mass of a closed
+    /// mesh), time-averaged over the last step [N m], weighted like `grain_force`.
+    pub grain_torque: DVec3,
     /// Impacts recorded on this body so far.
     pub impacts: u64,
+    /// Sliding records (one per grain-wall contact and grain step) fed to the ledger so far.
+    pub sliding_records: u64,
+}
+
+/// One grain-wall rebound the wet restitution acted on (scene `coupling.wet_restitution`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WetRebound {
+    /// Body index (scene order).
+    pub body: usize,
+    /// Stable grain id.
+    pub grain: u64,
+    /// Normal approach speed at contact onset [m/s].
+    pub approach_speed: f64,
+    /// Impact Stokes number rho_p d V / (9 mu) at onset [-].
+    pub stokes: f64,
+    /// e_wet / e_dry applied to the normal rebound velocity [-].
+    pub factor: f64,
+}
+
+/// A grain-wall contact in progress, as seen at its onset (for the wet restitution).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct WetOnset {
+    approach_speed: f64,
+    wet: bool,
 }
 
 /// A running simulation.
@@ -95,6 +127,22 @@ pub struct World {
     grain_ledger: MassLedger,
     force_model: ForceModel,
     impacts: Vec<(usize, Impact)>,
+    /// Grain-wall contacts in progress keyed by (grain id, body): their onset (wet restitution).
+    wet_onsets: BTreeMap<(u64, usize), WetOnset>,
+    /// Rebounds the wet restitution acted on in the last step.
+    wet_rebounds: Vec<WetRebound>,
+}
+
+/// What the coupling pass hands to the rest of the step.
+struct CouplingOut {
+    /// Fluid force on every grain [N] (added mass folded in), if grains and fluid exist.
+    grain_force: Option<Vec<DVec3>>,
+    /// Reaction per fluid particle as an acceleration [m/s^2] (two-way only).
+    fluid_extra: Option<Vec<DVec3>>,
+    /// Grain-fluid kernel pairs.
+    pairs: usize,
+    /// Whether each grain is inside the fluid (kernel sum at least [`MIN_FLUID_FRACTION`]).
+    wet: Vec<bool>,
 }
 
 impl World {
@@ -141,6 +189,12 @@ impl World {
     /// Impacts of the last step, as (body index, impact).
     pub fn last_impacts(&self) -> &[(usize, Impact)] {
         &self.impacts
+    }
+
+    /// Grain-wall rebounds of the last step whose normal rebound velocity the wet restitution
+    /// scaled (empty unless the scene asks for `Legendre2006`).
+    pub fn last_wet_rebounds(&self) -> &[WetRebound] {
+        &self.wet_rebounds
     }
 
     /// Fluid mass bookkeeping (emitted, removed).
@@ -227,7 +281,12 @@ impl World {
 
         // Coupling forces (grains from fluid; reactions back to fluid when two-way).
         let span = tracing::info_span!("coupling").entered();
-        let (grain_force, fluid_extra, pairs) = self.coupling_forces();
+        let CouplingOut {
+            grain_force,
+            fluid_extra,
+            pairs,
+            wet,
+        } = self.coupling_forces();
         stats.fluid_grain_interactions = pairs;
         drop(span);
         let t_coupled = Instant::now();
@@ -261,6 +320,12 @@ impl World {
 
         // Grains.
         self.impacts.clear();
+        self.wet_rebounds.clear();
+        let mut slidings: Vec<(usize, Sliding)> = Vec::new();
+        let wet_model = match (&self.sph, self.scene.coupling.wet_restitution) {
+            (Some(s), WetRestitutionChoice::Legendre2006) => Some(s.viscosity),
+            _ => None,
+        };
         if let Some(d) = &mut self.dem
             && !d.grains.is_empty()
         {
@@ -280,6 +345,10 @@ impl World {
             // every sub-step since it follows each contact's normal speed.
             let mut events = Vec::new();
             let (mut done, mut n_sub) = (0.0, 0usize);
+            // Impulse and angular impulse (about each body's reference point) of the grains on
+            // every body over the step.
+            let mut load: Vec<(DVec3, DVec3)> = vec![(DVec3::ZERO, DVec3::ZERO); walls.len()];
+            let centres: Vec<DVec3> = self.bodies.iter().map(|b| b.body.centre_world()).collect();
             while done < dt * (1.0 - 1e-12) {
                 let limit = d
                     .solver
@@ -296,15 +365,69 @@ impl World {
                     .solver
                     .step(&mut d.grains, &walls, &external, self.time + done, h)
                     .map_err(|e| WorldError::Dem(e.to_string()))?;
+                for ((l, wl), c) in load.iter_mut().zip(&report.wall_loads).zip(&centres) {
+                    l.0 += wl.force * h;
+                    l.1 += wl.torque_about(*c) * h;
+                }
                 done += h;
                 n_sub += 1;
                 stats.grain_contacts = stats.grain_contacts.max(report.grain_contacts);
                 stats.grain_wall_contacts += report.wall_contacts;
                 stats.max_grain_substeps = stats.max_grain_substeps.max(report.max_substeps);
+                if let Some(mu) = wet_model {
+                    let e_dry = self
+                        .scene
+                        .grains
+                        .as_ref()
+                        .map_or(1.0, |g| g.contact.restitution());
+                    apply_wet_restitution(
+                        &report.events,
+                        &mut d.grains,
+                        &self.bodies,
+                        &wet,
+                        d.density,
+                        mu,
+                        e_dry,
+                        &mut self.wet_onsets,
+                        &mut self.wet_rebounds,
+                    );
+                }
                 events.extend(report.events);
             }
             stats.grain_substeps = n_sub;
+            // Parcels: each simulated grain stands for w real grains (mean weight, in grain
+            // order).
+            let w = if d.weight.is_empty() {
+                1.0
+            } else {
+                d.weight.iter().sum::<f64>() / d.weight.len() as f64
+            };
+            drop(walls);
+            for (b, (imp, ang)) in self.bodies.iter_mut().zip(&load) {
+                b.grain_force = *imp * (w / dt);
+                b.grain_torque = *ang * (w / dt);
+            }
             for e in &events {
+                if let (
+                    WallEventKind::Sliding {
+                        normal_force,
+                        distance,
+                    },
+                    Some(tri),
+                ) = (&e.kind, e.triangle)
+                {
+                    slidings.push((
+                        e.body,
+                        Sliding {
+                            triangle: tri,
+                            grain: e.grain_id,
+                            substep: self.steps,
+                            normal_force: normal_force.max(0.0),
+                            distance: distance.max(0.0),
+                            weight: d.weight.get(e.grain_index).copied().unwrap_or(1.0),
+                        },
+                    ));
+                }
                 if let (WallEventKind::Onset, Some(tri)) = (&e.kind, e.triangle) {
                     self.impacts.push((
                         e.body,
@@ -334,30 +457,51 @@ impl World {
                 .collect();
             b.impacts += mine.len() as u64;
             stats.impacts += mine.len();
-            if let Some(l) = &mut b.ledger
-                && !mine.is_empty()
-            {
-                l.record_impacts(&mine).map_err(|e| WorldError::Wear {
+            let slid: Vec<Sliding> = slidings
+                .iter()
+                .filter(|(i, _)| *i == k)
+                .map(|(_, s)| *s)
+                .collect();
+            b.sliding_records += slid.len() as u64;
+            stats.sliding_records += slid.len();
+            if let Some(l) = &mut b.ledger {
+                let wear_err = |e: grit_wear::WearError| WorldError::Wear {
                     body: b.name.clone(),
                     message: e.to_string(),
-                })?;
+                };
+                if !mine.is_empty() {
+                    l.record_impacts(&mine).map_err(wear_err)?;
+                }
+                if !slid.is_empty() {
+                    l.record_sliding(&slid).map_err(wear_err)?;
+                }
             }
         }
         let t_grains = Instant::now();
 
-        // Bodies that move.
+        // Bodies that move: free bodies from the fluid force, the grain load and their weight.
         for (k, b) in self.bodies.iter_mut().enumerate() {
             if matches!(b.body.motion, Motion::Fixed) {
                 continue;
             }
             let com = b.body.centre_world();
-            let mut torque = DVec3::ZERO;
+            let mut torque = b.grain_torque;
+            // Fixed order: triangle index.
             for (t, f) in b.triangle_fluid_force.iter().enumerate() {
                 let c = b.body.mesh.triangle_corners(t as u32);
                 let centroid = b.body.to_world((c[0] + c[1] + c[2]) / 3.0);
                 torque += (centroid - com).cross(*f);
             }
-            b.body.advance(self.time, dt, b.fluid_force, torque);
+            let weight = b
+                .body
+                .mass_properties()
+                .map_or(DVec3::ZERO, |m| m.mass * self.scene.gravity);
+            b.body.advance(
+                self.time,
+                dt,
+                b.fluid_force + b.grain_force + weight,
+                torque,
+            );
             if let Some(s) = &mut self.sph
                 && let Some(w) = s.walls.get_mut(k)
             {
@@ -415,6 +559,7 @@ impl World {
         stats.fluid_count = self.sph.as_ref().map_or(0, |s| s.fluid.len());
         stats.grain_count = self.dem.as_ref().map_or(0, |d| d.grains.len());
         stats.body_fluid_force = self.bodies.iter().map(|b| b.fluid_force).collect();
+        stats.body_grain_force = self.bodies.iter().map(|b| b.grain_force).collect();
         stats.phase_seconds = [
             (t_coupled - t_start).as_secs_f64(),
             (t_fluid - t_coupled).as_secs_f64(),
@@ -509,26 +654,32 @@ impl World {
     /// Fluid forces on every grain [N] (as external forces for grit-dem, added mass folded in),
     /// the reaction per fluid particle as an acceleration [m/s^2] when two-way, and the number of
     /// grain-fluid kernel pairs.
-    #[allow(clippy::type_complexity)]
-    fn coupling_forces(&self) -> (Option<Vec<DVec3>>, Option<Vec<DVec3>>, usize) {
+    fn coupling_forces(&self) -> CouplingOut {
+        let dry = |n: usize| CouplingOut {
+            grain_force: None,
+            fluid_extra: None,
+            pairs: 0,
+            wet: vec![false; n],
+        };
         let (Some(s), Some(d)) = (&self.sph, &self.dem) else {
-            return (None, None, 0);
+            return dry(self.dem.as_ref().map_or(0, |d| d.grains.len()));
         };
         if d.grains.is_empty() {
-            return (None, None, 0);
+            return dry(0);
         }
         let Some(ck) = self.coupling_kernel() else {
-            return (None, None, 0);
+            return dry(d.grains.len());
         };
         let g = self.scene.gravity;
         let two_way = self.scene.coupling.mode == CouplingMode::TwoWay;
-        let per_grain: Vec<(DVec3, Vec<(usize, usize, DVec3)>, usize)> = (0..d.grains.len())
+        #[allow(clippy::type_complexity)]
+        let per_grain: Vec<(DVec3, Vec<(usize, usize, DVec3)>, usize, bool)> = (0..d.grains.len())
             .into_par_iter()
             .with_min_len(64)
             .map(|i| {
                 let (nb, sample) = ck.sample(d.grains.position[i]);
                 let Some(sample) = sample else {
-                    return (DVec3::ZERO, Vec::new(), nb.len());
+                    return (DVec3::ZERO, Vec::new(), nb.len(), false);
                 };
                 let m = d.grains.mass[i];
                 let diameter = 2.0 * d.grains.radius[i];
@@ -552,11 +703,12 @@ impl World {
                         &mut records,
                     );
                 }
-                (m * r.acceleration - m * g, records, nb.len())
+                (m * r.acceleration - m * g, records, nb.len(), true)
             })
             .collect();
         let pairs = per_grain.iter().map(|p| p.2).sum();
         let forces = per_grain.iter().map(|p| p.0).collect();
+        let wet = per_grain.iter().map(|p| p.3).collect();
         let extra = if two_way {
             let mut records: Vec<_> = per_grain.into_iter().flat_map(|p| p.1).collect();
             let f = gather_reactions(&mut records, s.fluid.len());
@@ -564,7 +716,12 @@ impl World {
         } else {
             None
         };
-        (Some(forces), extra, pairs)
+        CouplingOut {
+            grain_force: Some(forces),
+            fluid_extra: extra,
+            pairs,
+            wet,
+        }
     }
 
     /// Steps until `time` [s] (or the scene's end time, whichever is first), calling `observer`
@@ -643,5 +800,73 @@ impl CouplingKernel<'_> {
         };
         let sample = sample_fluid(&view, &nb);
         (nb, sample)
+    }
+}
+
+/// Wet restitution (Legendre et al. 2006): at the onset of a grain-wall contact the normal
+/// approach speed and whether the grain is in the fluid are kept; when the contact ends, the
+/// grain's normal velocity relative to the wall (now a rebound) is scaled by
+/// e_wet / e_dry = exp(-35 / St), St = rho_p d V / (9 mu), so the dry contact law's e_dry becomes
+/// the fit's e_wet. Grains out of the fluid rebound dry. Events are processed in grit-dem's order
+/// (grain index, then time), so the result does not depend on the thread count.
+#[allow(clippy::too_many_arguments)]
+fn apply_wet_restitution(
+    events: &[grit_dem::WallContactEvent],
+    grains: &mut Grains,
+    bodies: &[BodyState],
+    wet: &[bool],
+    grain_density: f64,
+    viscosity: f64,
+    e_dry: f64,
+    onsets: &mut BTreeMap<(u64, usize), WetOnset>,
+    rebounds: &mut Vec<WetRebound>,
+) {
+    for e in events {
+        let key = (e.grain_id, e.body);
+        match e.kind {
+            WallEventKind::Onset => {
+                onsets.insert(
+                    key,
+                    WetOnset {
+                        approach_speed: (-e.relative_velocity.dot(e.normal)).max(0.0),
+                        wet: wet.get(e.grain_index).copied().unwrap_or(false),
+                    },
+                );
+            }
+            WallEventKind::End => {
+                let Some(onset) = onsets.remove(&key) else {
+                    continue;
+                };
+                if !onset.wet || e_dry <= 0.0 {
+                    continue;
+                }
+                let i = e.grain_index;
+                let Some(v) = grains.velocity.get(i).copied() else {
+                    continue;
+                };
+                let stokes = impact_stokes(
+                    grain_density,
+                    2.0 * e.radius,
+                    onset.approach_speed,
+                    viscosity,
+                );
+                let factor = legendre_2006(e_dry, stokes) / e_dry;
+                let wall_v = bodies
+                    .get(e.body)
+                    .map_or(DVec3::ZERO, |b| b.body.point_velocity(e.point));
+                let vn = (v - wall_v).dot(e.normal);
+                if vn > 0.0 {
+                    grains.velocity[i] = v - (1.0 - factor) * vn * e.normal;
+                }
+                rebounds.push(WetRebound {
+                    body: e.body,
+                    grain: e.grain_id,
+                    approach_speed: onset.approach_speed,
+                    stokes,
+                    factor,
+                });
+            }
+            WallEventKind::Sliding { .. } => {}
+        }
     }
 }

@@ -27,6 +27,8 @@ pub struct StepStats {
     pub grain_wall_contacts: usize,
     /// Impacts recorded in the wear ledgers this step.
     pub impacts: usize,
+    /// Sliding (enduring contact) records fed to the wear ledgers this step (read by Archard).
+    pub sliding_records: usize,
     /// Fluid particles emitted this step.
     pub fluid_emitted: usize,
     /// Grain parcels emitted this step.
@@ -43,6 +45,8 @@ pub struct StepStats {
     pub grain_substeps: usize,
     /// Fluid force on each body this step [N] (body order of the scene).
     pub body_fluid_force: Vec<DVec3>,
+    /// Grain contact force on each body, averaged over this step [N] (body order of the scene).
+    pub body_grain_force: Vec<DVec3>,
     /// Wall-clock seconds per phase: (neighbours+coupling, fluid, grains, emit/remove).
     pub phase_seconds: [f64; 4],
 }
