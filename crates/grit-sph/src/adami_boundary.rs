@@ -4,12 +4,14 @@
 //! `v_ghost = 2 v_w - sum_f v_f W_wf / sum_f W_wf` (no-slip; free-slip uses v_w), and
 //! `rho_w` from p_w by the inverse equation of state, so the fluid-wall pair uses the same
 //! symmetric pressure term as a fluid pair. Only fluid on the wet side of the wall particle's
-//! surface point contributes, so a wall thinner than the kernel support transmits nothing.
+//! surface point contributes, and none whose segment to it crosses a thin wall
+//! (`wall_occlusion.rs`), so a wall thinner than the kernel support transmits nothing.
 
 use crate::cell_grid::CellGrid;
 use crate::eos::ResolvedEos;
 use crate::phase::FluidPhase;
 use crate::wall::{Slip, WallSet};
+use crate::wall_occlusion::Occlusion;
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -33,6 +35,7 @@ pub(crate) fn extrapolate_wall_state(
     gravity: DVec3,
     eos: &[ResolvedEos],
     phases: &[FluidPhase],
+    occlusion: &Occlusion,
 ) {
     let support = kernel.support();
     let n = wall.len();
@@ -55,6 +58,10 @@ pub(crate) fn extrapolate_wall_state(
                 // Wet-side test: the fluid particle lies in front of this particle's surface.
                 // x_f - anchor = -d - n depth.
                 if -d.dot(nrm[w]) - depth[w] <= 0.0 {
+                    return;
+                }
+                // Thin walls: fluid seen through another face does not count.
+                if occlusion.blocks_wall(f, -d, nrm[w], depth[w]) {
                     return;
                 }
                 let wgt = kernel.value(r2.sqrt());

@@ -47,6 +47,8 @@ pub(crate) struct PairContext<'a> {
     pub grid: &'a CellGrid,
     pub walls: &'a [WallSet],
     pub wall_grids: &'a [CellGrid],
+    /// Thin-wall occlusion lists (`wall_occlusion.rs`).
+    pub occlusion: &'a crate::wall_occlusion::Occlusion,
 }
 
 /// Rates of one particle.
@@ -128,17 +130,27 @@ impl PairContext<'_> {
         if d.dot(wall.normal[w]) - wall.depth[w] <= 0.0 {
             return out;
         }
+        // Thin walls: a wall particle seen through another face mirrors i instead.
+        let occluded = self
+            .occlusion
+            .blocks_wall(i, d, wall.normal[w], wall.depth[w]);
         match wall.model {
             WallModel::Adami { slip } => {
                 let r = r2.sqrt();
                 let grad = self.kernel.gradient(d, r);
                 let rho_i = self.density[i];
-                let rho_w = wall.density[w];
+                let (p_w, rho_w, ghost) = if occluded {
+                    let g = self.gravity - wall.acceleration[w];
+                    let v = (self.velocity[i], wall.velocity[w]);
+                    crate::wall_occlusion::mirror(self.pressure[i], rho_i, g, -d, v, slip)
+                } else {
+                    (wall.pressure[w], wall.density[w], wall.ghost_velocity[w])
+                };
                 let m_w = rho_w * wall.volume[w];
                 let ph = &self.phases[self.phase[i] as usize];
                 let v_wall = self.velocity[i] - wall.velocity[w];
                 out.density_rate += m_w * v_wall.dot(grad);
-                let v_ghost = self.velocity[i] - wall.ghost_velocity[w];
+                let v_ghost = self.velocity[i] - ghost;
                 let visc = artificial_viscosity(
                     ph.alpha,
                     v_ghost,
@@ -149,8 +161,7 @@ impl PairContext<'_> {
                     self.kernel.h,
                     self.eta2,
                 );
-                let pterm =
-                    self.pressure[i] / (rho_i * rho_i) + wall.pressure[w] / (rho_w * rho_w) + visc;
+                let pterm = self.pressure[i] / (rho_i * rho_i) + p_w / (rho_w * rho_w) + visc;
                 out.acceleration -= grad * (m_w * pterm);
                 out.energy_rate += 0.5 * m_w * pterm * v_wall.dot(grad);
                 if slip == Slip::NoSlip && ph.mu > 0.0 {
@@ -167,6 +178,7 @@ impl PairContext<'_> {
                     );
                 }
             }
+            WallModel::MonaghanKajtar { .. } if occluded => {}
             WallModel::MonaghanKajtar { strength } => {
                 let beta = self.spacing / wall.spacing;
                 out.acceleration += repulsion(&self.kernel, strength, beta, d, r2);
@@ -183,7 +195,7 @@ impl PairContext<'_> {
         let pi_over = self.pressure[i] / (self.density[i] * self.density[i]);
         self.grid
             .for_each_within(self.position, xi, support, |j, d, r2| {
-                if j != i && r2 > 0.0 {
+                if j != i && r2 > 0.0 && !self.occlusion.blocks_fluid(i, j, d) {
                     self.fluid_pair(i, j, d, r2, pi_over, &mut out);
                     out.neighbours += 1;
                 }
@@ -236,7 +248,10 @@ impl PairContext<'_> {
         let support = self.kernel.support();
         let mut rho = 0.0;
         self.grid
-            .for_each_within(self.position, xi, support, |j, _, r2| {
+            .for_each_within(self.position, xi, support, |j, d, r2| {
+                if self.occlusion.blocks_fluid(i, j, d) {
+                    return;
+                }
                 rho += self.mass[j] * self.kernel.value(r2.sqrt());
             });
         let rho0 = self.phases[self.phase[i] as usize].rho0;
@@ -245,7 +260,11 @@ impl PairContext<'_> {
                 continue;
             }
             grid.for_each_within(&wall.position, xi, support, |w, d, r2| {
-                if d.dot(wall.normal[w]) - wall.depth[w] > 0.0 {
+                if d.dot(wall.normal[w]) - wall.depth[w] > 0.0
+                    && !self
+                        .occlusion
+                        .blocks_wall(i, d, wall.normal[w], wall.depth[w])
+                {
                     rho += rho0 * wall.volume[w] * self.kernel.value(r2.sqrt());
                 }
             });

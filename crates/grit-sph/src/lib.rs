@@ -6,6 +6,9 @@
 //! kick-drift-kick symplectic integrator with CFL, force and viscous step limits. Walls are
 //! boundary particles on triangles or analytic tanks with Adami et al. (2012) pressure
 //! extrapolation (default, no-slip or free-slip) or the Monaghan-Kajtar (2009) repulsive force.
+//! Kernel pairs across walls thinner than the support are occluded. Options: particle shifting
+//! (Lind et al. 2012 / Sun et al. 2017, for fast jets and sheets) and the full compressible
+//! viscous stress for air-like phases.
 //! The [`SphSolver`] holds only settings and scratch memory; every step takes the fluid and the
 //! walls it touches, so a coupling layer owns the state. Results do not depend on the number of
 //! rayon threads (per-particle gathers in a fixed neighbour order).
@@ -54,13 +57,16 @@ pub mod mie_gruneisen;
 pub mod monaghan_kajtar;
 pub mod monaghan_viscosity;
 pub mod morris_viscosity;
+mod particle_shifting;
 pub mod phase;
 pub mod settings;
 pub mod solver;
 pub mod tait;
 pub mod time_step;
+pub mod viscous_stress;
 pub mod wall;
 mod wall_guard;
+mod wall_occlusion;
 pub mod wendland;
 
 pub use eos::{Eos, ResolvedEos};
@@ -68,7 +74,7 @@ pub use error::{ConfigError, InstabilityCause, Limit, SphError};
 pub use fluid::Fluid;
 pub use mie_gruneisen::MieGruneisen;
 pub use phase::{FluidPhase, Viscosity};
-pub use settings::{DensityDiffusion, DensityMethod, Domain, SphSettings};
+pub use settings::{DensityDiffusion, DensityMethod, Domain, ParticleShifting, SphSettings};
 pub use solver::{FluidSample, PhaseTimings, SphSolver, SphStepReport};
 pub use tait::{SoundSpeed, Tait};
 pub use time_step::TimeStepLimits;

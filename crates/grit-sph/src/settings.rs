@@ -41,6 +41,37 @@ pub enum DensityDiffusion {
     },
 }
 
+/// Particle shifting (`particle_shifting.rs`), applied after each step.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub enum ParticleShifting {
+    /// No shifting (default; right for slow flows).
+    #[default]
+    Off,
+    /// Fickian shifting, Lind et al. (2012, J. Comput. Phys. 231:1499), with the coefficient
+    /// and tensile term of Sun et al. (2017, Comput. Phys. Commun. 211:30) and Lind's
+    /// free-surface treatment (tangential shift only at the surface).
+    Fickian {
+        /// Coefficient A of `D = A h U_max dt` (dimensionless; Sun et al.'s form is 4).
+        strength: f64,
+        /// Divergence of position below which a particle is at the free surface
+        /// (dimensionless; 3 inside a 3-D fluid; 2.75 is DualSPHysics' 3-D value).
+        surface_threshold: f64,
+        /// Largest shift per step, in particle spacings (0.1).
+        max_shift: f64,
+    },
+}
+
+impl ParticleShifting {
+    /// Fickian shifting with the published constants: A = 4, threshold 2.75, cap 0.1 dx.
+    pub fn fickian() -> Self {
+        Self::Fickian {
+            strength: 4.0,
+            surface_threshold: 2.75,
+            max_shift: 0.1,
+        }
+    }
+}
+
 /// The box particles live in; particles leaving it on a non-periodic axis are removed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Domain {
@@ -83,6 +114,23 @@ pub struct SphSettings {
     /// Density range as factors of the particle's rest density, `(low, high)`: a density
     /// outside `[low rho_0, high rho_0]` stops the run as unstable; `None`: `(0.5, 2.0)`.
     pub density_range: Option<(f64, f64)>,
+    /// Thin-wall occlusion (`wall_occlusion.rs`): kernel pairs whose segment crosses a wall
+    /// thinner than the support are dropped, so reservoirs on the two sides of a thin plate do
+    /// not feel each other (default true; costs nothing without thin walls).
+    #[serde(default = "default_true")]
+    pub thin_wall_occlusion: bool,
+    /// Particle shifting (default off).
+    #[serde(default)]
+    pub shifting: ParticleShifting,
+    /// Phases (indices into `phases`) whose laminar viscosity is the full compressible viscous
+    /// stress `mu (grad v + grad v^T - 2/3 div v I)` (`viscous_stress.rs`; for air-like
+    /// phases) instead of the Morris et al. (1997) term; default none.
+    #[serde(default)]
+    pub full_stress_phases: Vec<u8>,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 impl SphSettings {
@@ -102,7 +150,22 @@ impl SphSettings {
             viscous_factor: 0.125,
             speed_bound: None,
             density_range: None,
+            thin_wall_occlusion: true,
+            shifting: ParticleShifting::Off,
+            full_stress_phases: Vec::new(),
         }
+    }
+
+    /// Dynamic viscosity (Pa s) of each phase that uses the full viscous stress, `None` for
+    /// the Morris phases.
+    pub fn full_stress_viscosity(&self) -> Vec<Option<f64>> {
+        (0..self.phases.len())
+            .map(|k| {
+                self.full_stress_phases
+                    .contains(&(k as u8))
+                    .then_some(self.phases[k].viscosity.dynamic)
+            })
+            .collect()
     }
 
     /// Smoothing length h = h_over_dx * spacing, m.

@@ -113,6 +113,7 @@ pub struct SphSolver {
     half_density: Vec<f64>,
     half_energy: Vec<f64>,
     last_interactions: usize,
+    occlusion: crate::wall_occlusion::Occlusion,
 }
 
 impl SphSolver {
@@ -168,10 +169,26 @@ impl SphSolver {
             consts.push(PhaseConst {
                 rho0: p.rest_density,
                 c0: e.reference_sound_speed(),
-                mu: p.viscosity.dynamic,
+                // Full-stress phases get their viscosity from `viscous_stress.rs`, not Morris.
+                mu: if settings.full_stress_phases.contains(&(k as u8)) {
+                    0.0
+                } else {
+                    p.viscosity.dynamic
+                },
                 alpha: p.viscosity.artificial_alpha,
             });
             eos.push(e);
+        }
+        if let Some((index, &phase)) = (settings.full_stress_phases.iter())
+            .enumerate()
+            .find(|(_, p)| **p as usize >= settings.phases.len())
+        {
+            // `index` is the position in `full_stress_phases`.
+            return Err(ConfigError::UnknownPhase {
+                index,
+                phase,
+                phases: settings.phases.len(),
+            });
         }
         let density_floor = settings
             .phases
@@ -201,6 +218,7 @@ impl SphSolver {
             half_density: Vec::new(),
             half_energy: Vec::new(),
             last_interactions: 0,
+            occlusion: Default::default(),
         })
     }
 
@@ -317,9 +335,8 @@ impl SphSolver {
         let nu = if fluid.is_empty() {
             0.0
         } else {
-            self.consts
-                .iter()
-                .map(|c| c.mu / c.rho0)
+            (self.settings.phases.iter())
+                .map(|p| p.viscosity.dynamic / p.rest_density)
                 .fold(0.0, f64::max)
         };
         let s = &self.settings;
@@ -410,6 +427,17 @@ impl SphSolver {
         let t0 = Instant::now();
         self.build_fluid_grid(&fluid.position);
         self.build_wall_grids(walls);
+        let d = self.settings.domain;
+        self.occlusion.rebuild(
+            self.settings.thin_wall_occlusion,
+            walls,
+            &fluid.position,
+            &self.grid,
+            self.kernel.support(),
+            d.periodic,
+            d.min,
+            d.max,
+        );
         let t1 = Instant::now();
         t.neighbours = (t1 - t0).as_secs_f64();
         let g = self.settings.gravity;
@@ -451,6 +479,7 @@ impl SphSolver {
                         g,
                         &self.eos,
                         &self.settings.phases,
+                        &self.occlusion,
                     );
                 }
             }
@@ -489,6 +518,15 @@ impl SphSolver {
             };
             fluid.energy_rate[k] = r.energy_rate;
         }
+        crate::viscous_stress::add_acceleration(
+            fluid,
+            &self.grid,
+            walls,
+            &self.wall_grids,
+            &self.occlusion,
+            &self.kernel,
+            &self.settings.full_stress_viscosity(),
+        );
         fluid.rates_valid = true;
         for (wall, f) in walls.iter_mut().zip(forces) {
             wall.particle_force = f;
@@ -527,6 +565,7 @@ impl SphSolver {
             grid: &self.grid,
             walls,
             wall_grids: &self.wall_grids,
+            occlusion: &self.occlusion,
         }
     }
 
@@ -695,6 +734,19 @@ impl SphSolver {
             ratio = (ratio.0.min(rho / rho0), ratio.1.max(rho / rho0));
         }
         fluid.time = time;
+        crate::particle_shifting::apply(
+            self.settings.shifting,
+            self.settings.spacing,
+            &d,
+            &self.grid,
+            walls,
+            &self.wall_grids,
+            &self.occlusion,
+            &self.kernel,
+            fluid,
+            dt,
+            max_speed,
+        );
         // Removal of particles outside the domain (non-periodic axes).
         let keep: Vec<bool> = fluid
             .position
