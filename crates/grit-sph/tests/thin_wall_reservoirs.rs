@@ -49,10 +49,10 @@ fn thin_plate(x0: f64, t: f64, y1: f64, z0: f64, z1: f64) -> (Vec<DVec3>, Vec<[u
 /// weight above it per unit area, time-averaged over the last 0.1 s, for the deep and the
 /// shallow side, and the number of particles found on the wrong side at any step.
 fn two_reservoirs(occlusion: bool, t_end: f64) -> (f64, f64, usize) {
-    let dx = 0.025;
+    let dx = 0.03;
     let g: f64 = 9.81;
     let (h_deep, h_shallow): (f64, f64) = (0.3, 0.15);
-    let (nx, ny) = (6usize, 10usize);
+    let (nx, ny) = (5usize, 10usize);
     let t_plate = 0.2 * dx;
     let x_plate = nx as f64 * dx;
     let lx = 2.0 * nx as f64 * dx + t_plate;
