@@ -1,26 +1,168 @@
-//! Speed benchmark of the fused SPH pass: fluid particle-steps per second at 1e4, 1e5 and 1e6
-//! particles (a periodic cube of water with random velocities, no walls), on 1 and 2 rayon
-//! threads, with per-phase timings; then a tank case with Adami walls.
+//! Speed benchmark of grit-sph.
 //!
-//! `cargo run --release -p grit-sph --example bench_sph [-- --max 1000000]`
+//! 1. SPHERIC test 2 (Kleefsman et al. 2005 dam break with a box; the scene of the regression
+//!    case `sph_spheric2`) at dx = 0.04 m to t = 1 s on 1 and 2 rayon threads: fluid
+//!    particle-steps per wall second and per CPU second, wall and process CPU time, per-phase
+//!    times. Peer: PySPH 1.0b2's `dam_break_3d` at the same spacing, 219.6 s on one core.
+//! 2. The same fused pass on a periodic cube of water (random velocities, no walls) at 1e4, 1e5
+//!    and 1e6 particles, to show the cost per particle-step stays flat.
+//!
+//! `cargo run --release -p grit-sph --example bench_sph [-- --dx 0.04 --end-time 1.0
+//! --threads 1,2 --max 1000000 --skip-spheric --skip-cube]`
+//!
+//! CPU time is the process's utime + stime from /proc/self/stat (clock ticks of 1/100 s).
 
 use glam::DVec3;
 use grit_sph::*;
 use std::time::Instant;
 
-fn phase() -> FluidPhase {
+/// Process CPU time (user + system, all threads), s; 0 where /proc is unavailable.
+fn cpu_time() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // Fields after the ")" of the command name: state is field 3; utime 14, stime 15.
+    let Some(rest) = s.rsplit_once(')').map(|x| x.1) else {
+        return 0.0;
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (tick(11) + tick(12)) / 100.0
+}
+
+fn load() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_default()
+}
+
+fn water(c0: f64, alpha: f64) -> FluidPhase {
     FluidPhase {
         rest_density: 1000.0,
         eos: Eos::Tait {
             gamma: 7.0,
-            sound_speed: SoundSpeed::Given(20.0),
+            sound_speed: SoundSpeed::Given(c0),
         },
         viscosity: Viscosity {
             dynamic: 1e-3,
-            artificial_alpha: 0.02,
+            artificial_alpha: alpha,
         },
         pressure_floor: None,
     }
+}
+
+fn print_phases(t: &PhaseTimings) -> String {
+    let tot = t.total().max(1e-300);
+    format!(
+        "grid {:.2} s ({:.0} %), eos+walls {:.2} s ({:.0} %), forces {:.2} s ({:.0} %), wall forces {:.2} s ({:.0} %), integrate {:.2} s ({:.0} %)",
+        t.neighbours,
+        100.0 * t.neighbours / tot,
+        t.eos_and_walls,
+        100.0 * t.eos_and_walls / tot,
+        t.forces,
+        100.0 * t.forces / tot,
+        t.wall_forces,
+        100.0 * t.wall_forces / tot,
+        t.integrate,
+        100.0 * t.integrate / tot
+    )
+}
+
+/// SPHERIC test 2 scene (geometry as in tests/src/cases/sph_spheric2.rs).
+fn spheric2(dx: f64) -> (SphSolver, Fluid, Vec<WallSet>) {
+    let g: f64 = 9.81;
+    let depth: f64 = 0.55;
+    let c0 = 10.0 * (2.0 * g * depth).sqrt();
+    let tank = DVec3::new(3.22, 1.0, 1.0);
+    let domain = Domain {
+        min: DVec3::splat(-0.2),
+        max: tank + 0.2,
+        periodic: [false; 3],
+    };
+    let solver = SphSolver::new(SphSettings::new(dx, water(c0, 0.02), domain)).expect("settings");
+    let model = WallModel::Adami {
+        slip: Slip::FreeSlip,
+    };
+    let (lo, s) = (
+        DVec3::new(0.6635, 0.2985, 0.0),
+        DVec3::new(0.161, 0.403, 0.161),
+    );
+    let v: Vec<DVec3> = (0..8)
+        .map(|k| lo + s * DVec3::new((k & 1) as f64, ((k >> 1) & 1) as f64, (k >> 2) as f64))
+        .collect();
+    let centre = lo + 0.5 * s;
+    let mut tris = Vec::new();
+    for q in [
+        [0u32, 4, 6, 2],
+        [1, 3, 7, 5],
+        [0, 1, 5, 4],
+        [2, 6, 7, 3],
+        [4, 5, 7, 6],
+    ] {
+        for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+            let (a, b, c) = (v[t[0] as usize], v[t[1] as usize], v[t[2] as usize]);
+            let outward = (b - a).cross(c - a).dot((a + b + c) / 3.0 - centre) > 0.0;
+            tris.push(if outward { t } else { [t[0], t[2], t[1]] });
+        }
+    }
+    let walls = vec![
+        WallSet::box_tank(DVec3::ZERO, tank, dx, 3, false, [false; 3], model).expect("tank"),
+        WallSet::from_triangles(&v, &tris, dx, 3, model).expect("box"),
+    ];
+    let ext = DVec3::new(3.22 - 1.992, 1.0, depth);
+    let n: Vec<usize> = (0..3)
+        .map(|a| ((ext[a] / dx).round() as usize).max(1))
+        .collect();
+    let cell = DVec3::new(
+        ext.x / n[0] as f64,
+        ext.y / n[1] as f64,
+        ext.z / n[2] as f64,
+    );
+    let mut fluid = Fluid::new();
+    for k in 0..n[2] {
+        for j in 0..n[1] {
+            for i in 0..n[0] {
+                let x = DVec3::new(1.992, 0.0, 0.0)
+                    + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * cell;
+                let rho = solver.hydrostatic_density(0, depth - x.z);
+                fluid.push(x, DVec3::ZERO, rho, rho * cell.x * cell.y * cell.z, 0);
+            }
+        }
+    }
+    (solver, fluid, walls)
+}
+
+fn bench_spheric2(dx: f64, end_time: f64, threads: usize) {
+    let (mut solver, mut fluid, mut walls) = spheric2(dx);
+    let nw: usize = walls.iter().map(|w| w.len()).sum();
+    let (w0, c0) = (Instant::now(), cpu_time());
+    let mut t = PhaseTimings::default();
+    let mut steps = 0usize;
+    let mut particle_steps = 0usize;
+    while fluid.time < end_time - 1e-12 {
+        if steps.is_multiple_of(64) {
+            let order = solver.locality_order(&fluid);
+            fluid.permute(&order);
+        }
+        let max_dt = end_time - fluid.time;
+        let r = solver
+            .step_adaptive(&mut fluid, &mut walls, None, max_dt)
+            .expect("step");
+        t.add(&r.timings);
+        steps += 1;
+        particle_steps += fluid.len();
+    }
+    let (wall, cpu) = (w0.elapsed().as_secs_f64(), cpu_time() - c0);
+    println!(
+        "SPHERIC-2 dx = {dx} to t = {end_time} s, {threads} thread(s): {} fluid + {nw} wall particles, {steps} steps, \
+         wall {wall:.1} s, CPU {cpu:.1} s, {:.3} M fluid particle-steps per wall s, {:.3} M per CPU s \
+         (PySPH 1.0b2: 219.6 s on one core, 0.096 M/s); load {}",
+        fluid.len(),
+        particle_steps as f64 / wall / 1e6,
+        particle_steps as f64 / cpu.max(1e-9) / 1e6,
+        load()
+    );
+    println!("  phases: {}", print_phases(&t));
 }
 
 fn periodic_cube(n_side: usize, dx: f64) -> (SphSolver, Fluid) {
@@ -30,7 +172,7 @@ fn periodic_cube(n_side: usize, dx: f64) -> (SphSolver, Fluid) {
         max: DVec3::splat(l),
         periodic: [true; 3],
     };
-    let mut s = SphSettings::new(dx, phase(), domain);
+    let mut s = SphSettings::new(dx, water(20.0, 0.02), domain);
     s.gravity = DVec3::ZERO;
     let solver = SphSolver::new(s).expect("settings");
     let mut fluid = Fluid::new();
@@ -54,115 +196,74 @@ fn periodic_cube(n_side: usize, dx: f64) -> (SphSolver, Fluid) {
     (solver, fluid)
 }
 
-fn run(
-    label: &str,
-    solver: &mut SphSolver,
-    fluid: &mut Fluid,
-    walls: &mut [WallSet],
-    steps: usize,
-) {
-    // Warm-up step (also computes the first rates), then a locality reorder.
-    let order = solver.locality_order(fluid);
+fn bench_cube(n_side: usize, steps: usize, threads: usize) {
+    let (mut solver, mut fluid) = periodic_cube(n_side, 0.01);
+    let order = solver.locality_order(&fluid);
     fluid.permute(&order);
-    fluid.rates_valid = false;
-    let (dt, _) = solver.stable_dt(fluid);
-    solver.step(fluid, walls, None, dt).expect("step");
+    let (dt, _) = solver.stable_dt(&fluid);
+    solver.step(&mut fluid, &mut [], None, dt).expect("step");
     let mut t = PhaseTimings::default();
     let mut inter = 0;
-    let start = Instant::now();
+    let (w0, c0) = (Instant::now(), cpu_time());
     for _ in 0..steps {
-        let r = solver.step_adaptive(fluid, walls, None, 1.0).expect("step");
+        let r = solver
+            .step_adaptive(&mut fluid, &mut [], None, 1.0)
+            .expect("step");
         t.add(&r.timings);
         inter = r.interactions;
     }
-    let wall = start.elapsed().as_secs_f64();
-    let ps = (fluid.len() * steps) as f64 / wall;
+    let (wall, cpu) = (w0.elapsed().as_secs_f64(), cpu_time() - c0);
+    let ps = (fluid.len() * steps) as f64;
     println!(
-        "{label:<34} n = {:>8}  steps {steps:>4}  wall {wall:>8.3} s  {:>6.3} M particle-steps/s  \
-         ({:.0} neighbours/particle)  phases [s]: grid {:.3} eos+walls {:.3} forces {:.3} wall-forces {:.3} integrate {:.3}",
+        "periodic cube n = {:>8}, {threads} thread(s), {steps} steps: wall {wall:.2} s, CPU {cpu:.2} s, \
+         {:.3} M particle-steps per wall s, {:.3} M per CPU s, {:.0} neighbours/particle; load {}",
         fluid.len(),
-        ps / 1e6,
+        ps / wall / 1e6,
+        ps / cpu.max(1e-9) / 1e6,
         inter as f64 / fluid.len() as f64,
-        t.neighbours,
-        t.eos_and_walls,
-        t.forces,
-        t.wall_forces,
-        t.integrate
+        load()
     );
+    println!("  phases: {}", print_phases(&t));
 }
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let max: usize = args
-        .iter()
-        .position(|a| a == "--max")
-        .and_then(|k| args.get(k + 1))
+    let arg = |name: &str| {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|k| args.get(k + 1))
+            .cloned()
+    };
+    let flag = |name: &str| args.iter().any(|a| a == name);
+    let max: usize = arg("--max")
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
+    let dx: f64 = arg("--dx").and_then(|s| s.parse().ok()).unwrap_or(0.04);
+    let end_time: f64 = arg("--end-time")
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1.0);
+    let threads: Vec<usize> = arg("--threads")
+        .map(|s| s.split(',').filter_map(|t| t.parse().ok()).collect())
+        .unwrap_or_else(|| vec![1, 2]);
     println!(
-        "grit-sph bench (Wendland C2, h/dx = 1.5, Tait, continuity + Fourtakas diffusion, AV + Morris); figures measured on a loaded machine"
+        "grit-sph bench (Wendland C2, h/dx = 1.5, Tait, continuity + Fourtakas diffusion, AV + Morris, Adami walls)"
     );
-    for threads in [1usize, 2] {
+    for &n in &threads {
         let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
+            .num_threads(n)
             .build()
             .expect("pool");
         pool.install(|| {
-            for (n_side, steps) in [(22usize, 40usize), (47, 8), (100, 2)] {
-                if n_side * n_side * n_side > max {
-                    continue;
-                }
-                let (mut solver, mut fluid) = periodic_cube(n_side, 0.01);
-                run(
-                    &format!("periodic cube, {threads} thread(s)"),
-                    &mut solver,
-                    &mut fluid,
-                    &mut [],
-                    steps,
-                );
+            if !flag("--skip-spheric") {
+                bench_spheric2(dx, end_time, n);
             }
-            // Tank: 30 x 30 x 30 water block in an Adami box.
-            let dx = 0.01;
-            let n = 30usize;
-            let hi = DVec3::splat(n as f64 * dx);
-            let domain = Domain {
-                min: DVec3::splat(-0.1),
-                max: hi + 0.1,
-                periodic: [false; 3],
-            };
-            let mut solver =
-                SphSolver::new(SphSettings::new(dx, phase(), domain)).expect("settings");
-            let mut walls = vec![
-                WallSet::box_tank(
-                    DVec3::ZERO,
-                    hi,
-                    dx,
-                    3,
-                    true,
-                    [false; 3],
-                    WallModel::Adami { slip: Slip::NoSlip },
-                )
-                .expect("walls"),
-            ];
-            let mut fluid = Fluid::new();
-            let m = solver.particle_mass(0);
-            for k in 0..n {
-                for j in 0..n {
-                    for i in 0..n {
-                        let p = (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * dx;
-                        let rho = solver.hydrostatic_density(0, hi.z - p.z);
-                        fluid.push(p, DVec3::ZERO, rho, m, 0);
+            if !flag("--skip-cube") {
+                for (n_side, steps) in [(22usize, 40usize), (47, 8), (100, 2)] {
+                    if n_side * n_side * n_side <= max {
+                        bench_cube(n_side, steps, n);
                     }
                 }
             }
-            let nw = walls[0].len();
-            run(
-                &format!("tank + {nw} wall particles, {threads} thr"),
-                &mut solver,
-                &mut fluid,
-                &mut walls,
-                20,
-            );
         });
     }
 }

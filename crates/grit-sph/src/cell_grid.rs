@@ -19,6 +19,10 @@ pub struct CellGrid {
     cell_of: Vec<u32>,
     /// Positions in cell order (a streaming copy for the query loop), m.
     sorted_pos: Vec<DVec3>,
+    /// Per cell: whether any particle lies in the 5^3 block of cells a query from this cell
+    /// visits (occupancy dilated by two cells per axis), so queries from empty regions (dry
+    /// wall particles, fluid far from a wall) return at once.
+    near: Vec<bool>,
 }
 
 impl CellGrid {
@@ -86,6 +90,38 @@ impl CellGrid {
         self.sorted_pos.clear();
         self.sorted_pos
             .extend(self.sorted.iter().map(|&i| positions[i as usize]));
+        self.dilate_occupancy();
+    }
+
+    /// Fills `near`: occupancy dilated by +-2 cells along each axis (wrapping on periodic axes).
+    fn dilate_occupancy(&mut self) {
+        let [nx, ny, nz] = self.dims;
+        let mut a: Vec<bool> = (0..nx * ny * nz)
+            .map(|c| self.start[c + 1] > self.start[c])
+            .collect();
+        let mut b = vec![false; a.len()];
+        let strides = [1, nx, nx * ny];
+        for axis in 0..3 {
+            let (d, stride) = (self.dims[axis] as i64, strides[axis]);
+            let periodic = self.periodic[axis];
+            for (c, out) in b.iter_mut().enumerate() {
+                let i = ((c / stride) % d as usize) as i64;
+                let base = c - i as usize * stride;
+                let mut any = false;
+                for k in -2..=2i64 {
+                    let mut j = i + k;
+                    if periodic {
+                        j = j.rem_euclid(d);
+                    } else if j < 0 || j >= d {
+                        continue;
+                    }
+                    any |= a[base + j as usize * stride];
+                }
+                *out = any;
+            }
+            std::mem::swap(&mut a, &mut b);
+        }
+        self.near = a;
     }
 
     #[inline]
@@ -139,6 +175,19 @@ impl CellGrid {
         mut f: F,
     ) {
         debug_assert_eq!(positions.len(), self.sorted.len());
+        self.for_each_slot_within(q, radius, |_, j, d, r2| f(j, d, r2));
+    }
+
+    /// Like [`CellGrid::for_each_within`], with the particle's slot in cell order first:
+    /// `f(slot, j, d, r2)`, `j = cell_order()[slot]`, so per-particle data copied into cell
+    /// order (see [`CellGrid::cell_order`]) is read as a stream.
+    #[inline]
+    pub fn for_each_slot_within<F: FnMut(usize, usize, DVec3, f64)>(
+        &self,
+        q: DVec3,
+        radius: f64,
+        mut f: F,
+    ) {
         if self.sorted.is_empty() {
             return;
         }
@@ -147,6 +196,8 @@ impl CellGrid {
         let mut ranges = [[0usize; 5]; 3];
         let mut shifts = [[0.0f64; 5]; 3];
         let mut counts = [0usize; 3];
+        // The cell the visited 5^3 block is centred on (clamped into the grid).
+        let mut centre = [0usize; 3];
         for a in 0..3 {
             let d = self.dims[a] as i64;
             let mut n = 0;
@@ -154,6 +205,7 @@ impl CellGrid {
                 let l = self.length[a];
                 q[a] = self.min[a] + (q[a] - self.min[a]).rem_euclid(l);
                 let v = self.axis_cell(q, a).clamp(0, d - 1);
+                centre[a] = v as usize;
                 for k in -2..=2i64 {
                     let c = v + k;
                     let (cc, sh) = if c < 0 {
@@ -169,6 +221,7 @@ impl CellGrid {
                 }
             } else {
                 let v = self.axis_cell(q, a);
+                centre[a] = v.clamp(0, d - 1) as usize;
                 for k in -2..=2 {
                     let c = v + k;
                     if c >= 0 && c < d {
@@ -184,6 +237,9 @@ impl CellGrid {
             }
             counts[a] = n;
         }
+        if !self.near[(centre[2] * self.dims[1] + centre[1]) * self.dims[0] + centre[0]] {
+            return;
+        }
         for iz in 0..counts[2] {
             for iy in 0..counts[1] {
                 let row = (ranges[2][iz] * self.dims[1] + ranges[1][iy]) * self.dims[0];
@@ -195,7 +251,7 @@ impl CellGrid {
                         let d = qs - self.sorted_pos[k];
                         let r2 = d.length_squared();
                         if r2 < r2max {
-                            f(self.sorted[k] as usize, d, r2);
+                            f(k, self.sorted[k] as usize, d, r2);
                         }
                     }
                 }
