@@ -4,8 +4,10 @@
 //! Flores, and a viscoelastic law whose restitution is the one asked for), a Thornton-Ning
 //! elastic-plastic law for fast impacts, an optional Mindlin tangential spring with history and
 //! Coulomb limit, optional rotation and rolling resistance; walls as analytic planes or
-//! `grit_mesh::Body` triangle meshes, with contact events for the wear models and
-//! time-of-impact sub-stepping so fast grains never tunnel. State is f64, SI units.
+//! `grit_mesh::Body` triangle meshes, with contact events and per-wall loads (force and torque on
+//! each body) for the wear models and the coupling, and time-of-impact sub-stepping of only the
+//! grains involved (grain-wall and grain-grain) so fast grains never tunnel or skip a contact.
+//! State is f64, SI units.
 //!
 //! ```
 //! use glam::DVec3;

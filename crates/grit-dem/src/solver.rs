@@ -1,6 +1,7 @@
 //! The DEM step: pair-once grain-grain contacts with a fixed-order gather, grain-wall contacts
-//! with time-of-impact sub-stepping of only the grains that need it, symplectic-Euler
-//! (leapfrog) integration, and contact events.
+//! and predicted grain-grain impacts with time-of-impact sub-stepping of only the grains that
+//! need it (`impact_substep`), symplectic-Euler (leapfrog) integration, contact events and the
+//! grains' loads on the walls.
 
 use crate::config::DemConfig;
 use crate::contact::{ContactInput, ContactState, PreparedContact};
