@@ -1,4 +1,4 @@
-//! The `grit` command line (clap): `run`, `check`, `info`, `mesh check`, `mesh bucket`.
+//! The `grit` command line (clap): `run`, `resume`, `check`, `info`, `mesh check`, `mesh bucket`.
 
 use std::path::PathBuf;
 
@@ -23,6 +23,8 @@ pub enum Command {
     Run(RunArgs),
     /// Parse and validate a scene without running it; print the derived numbers.
     Check(CheckArgs),
+    /// Continue a run from the last complete checkpoint in its HDF5 file.
+    Resume(ResumeArgs),
     /// Print what a run file holds.
     Info(InfoArgs),
     /// Mesh tools.
@@ -44,6 +46,27 @@ pub struct RunArgs {
     /// Worker threads [default: rayon's choice, the number of cores].
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Do not draw the progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `grit resume FILE [--end-time T] [--threads N] [--scene-dir DIR]`.
+#[derive(Debug, Args)]
+pub struct ResumeArgs {
+    /// A run file written by `grit run` (continued in place).
+    pub file: PathBuf,
+    /// Stop at this simulated time instead of the scene's `end_time` [s] (may be later than
+    /// the original end).
+    #[arg(long)]
+    pub end_time: Option<f64>,
+    /// Worker threads [default: rayon's choice, the number of cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Folder the scene's relative paths (meshes) start from [default: the original scene
+    /// file's folder, recorded in the run file].
+    #[arg(long)]
+    pub scene_dir: Option<PathBuf>,
     /// Do not draw the progress bar.
     #[arg(long)]
     pub quiet: bool,

@@ -1,5 +1,5 @@
 //! A run killed mid-way (SIGKILL, no chance to clean up) leaves a file that opens and holds every
-//! snapshot flushed before the kill.
+//! snapshot flushed before the kill, and its last complete checkpoint.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -50,4 +50,16 @@ fn a_killed_run_leaves_a_readable_file() {
         assert!((s.time - k as f64 * 1e-3).abs() < 1e-12, "{s:?}");
     }
     assert!(summary.series_rows > 0);
+    // The last complete checkpoint stays readable (a checkpoint being written at the kill has
+    // no `complete` mark and is ignored).
+    let last = summary
+        .checkpoints
+        .iter()
+        .rev()
+        .find(|c| c.complete)
+        .expect("a complete checkpoint");
+    let file = hdf5::File::open(&h5).unwrap();
+    let cp = grit::output::checkpoint::read(&file, &h5, last.snapshot).unwrap();
+    assert_eq!(cp.time().unwrap().to_bits(), last.time.to_bits());
+    assert!(!cp.columns.u64("fluid/id", None).unwrap().is_empty());
 }

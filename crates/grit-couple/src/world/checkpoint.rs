@@ -352,6 +352,21 @@ impl World {
         Ok(world)
     }
 
+    /// One step towards `time` [s] (capped there and at the scene's end time), or `None` when
+    /// the world is already there (within the relative 1e-12 of [`World::run_until`]).
+    /// Repeated calls take exactly the steps `run_until(time)` takes, so a runner can stop
+    /// between any two of them (on an interrupt) and write a checkpoint from which the resumed
+    /// run continues bit for bit.
+    pub fn step_to(&mut self, time: f64) -> Result<Option<super::StepStats>, WorldError> {
+        let stop = time.min(self.scene.end_time);
+        if self.time < stop * (1.0 - 1e-12) {
+            let remaining = stop - self.time;
+            self.step_capped(remaining).map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
     /// Overwrites this freshly built world's state with the checkpoint's.
     fn put_state(&mut self, cp: &WorldCheckpoint) -> Result<(), WorldError> {
         let c = &cp.columns;

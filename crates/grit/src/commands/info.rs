@@ -45,5 +45,29 @@ pub fn info(path: &Path) -> Result<String, CliError> {
             snap.index, snap.time, snap.fluid, snap.grains
         );
     }
+    let complete = s.checkpoints.iter().filter(|c| c.complete).count();
+    let _ = writeln!(
+        out,
+        "  checkpoints: {complete} complete{}",
+        if complete > 0 {
+            " (continue with `grit resume FILE [--end-time T]`)"
+        } else {
+            ""
+        }
+    );
+    for c in &s.checkpoints {
+        let _ = writeln!(
+            out,
+            "    snapshot {:>4}  t = {:.6e} s  step {:>9}{}",
+            c.snapshot,
+            c.time,
+            c.steps,
+            if c.complete {
+                ""
+            } else {
+                "  (incomplete: ignored)"
+            }
+        );
+    }
     Ok(out)
 }

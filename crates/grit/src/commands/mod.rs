@@ -31,6 +31,18 @@ pub enum CliError {
     /// The end-of-run report (wear maps, series, tables) could not be made or written: the run
     /// file itself is complete; see the message for the array or file at fault.
     Report(crate::report::ReportError),
+    /// `grit resume` cannot continue this file: the message says why and what to do.
+    Resume(String),
+    /// The run was interrupted (SIGINT/SIGTERM): it stopped after a step and wrote a snapshot
+    /// and a checkpoint; continue it with `grit resume FILE`.
+    Interrupted {
+        /// The run file.
+        file: std::path::PathBuf,
+        /// Simulated time reached [s].
+        time: f64,
+        /// Steps taken.
+        steps: u64,
+    },
 }
 
 impl std::fmt::Display for CliError {
@@ -50,6 +62,14 @@ impl std::fmt::Display for CliError {
             CliError::Report(e) => write!(f, "report: {e}"),
             CliError::Argument(m) => write!(f, "{m}"),
             CliError::MeshUnusable => write!(f, "the mesh cannot serve as a boundary"),
+            CliError::Resume(m) => write!(f, "{m}"),
+            CliError::Interrupted { file, time, steps } => write!(
+                f,
+                "interrupted at t = {time:e} s after {steps} steps; the last snapshot and a \
+                 checkpoint are in {}: continue with `grit resume {}`",
+                file.display(),
+                file.display()
+            ),
         }
     }
 }
@@ -79,9 +99,19 @@ impl From<WorldError> for CliError {
 
 /// Runs the parsed command line; the text it returns is printed to stdout.
 pub fn dispatch(cli: &crate::cli::Cli) -> Result<(), CliError> {
+    dispatch_until_stopped(cli, &std::sync::atomic::AtomicBool::new(false))
+}
+
+/// As [`dispatch`]; `run` and `resume` stop after the current step (snapshot + checkpoint,
+/// [`CliError::Interrupted`]) once `stop` is set, e.g. by a SIGINT handler.
+pub fn dispatch_until_stopped(
+    cli: &crate::cli::Cli,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<(), CliError> {
     use crate::cli::{Command, MeshCommand};
     match &cli.command {
-        Command::Run(args) => run::run(args).map(|summary| print!("{summary}")),
+        Command::Run(args) => run::run_until_stopped(args, stop).map(|summary| print!("{summary}")),
+        Command::Resume(args) => run::resume(args, stop).map(|summary| print!("{summary}")),
         Command::Check(args) => check::check(&args.scene).map(|text| print!("{text}")),
         Command::Info(args) => info::info(&args.file).map(|text| print!("{text}")),
         Command::Mesh(MeshCommand::Check { file, scale }) => {

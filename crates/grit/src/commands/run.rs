@@ -1,9 +1,16 @@
 //! `grit run SCENE [--out FILE] [--end-time T] [--threads N]`: builds the world, steps it to the
 //! end time writing a snapshot at every output interval and one series row per step, shows a
-//! progress bar, and returns the run's summary.
+//! progress bar, and returns the run's summary. Checkpoints (`/checkpoint/<k>/`) are written with
+//! the snapshots at the scene's `output.checkpoint_every` (default: every snapshot), at the end and
+//! when the run is interrupted; [`resume`] continues a run from its last complete checkpoint.
+//!
+//! Sync points: the steps between two snapshots are those of `World::run_until(next snapshot
+//! time)`, taken one at a time with `World::step_to`, so a run stopped after any step (the end
+//! of `--end-time`, an interrupt) and resumed takes the same steps as the straight run.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use glam::DVec3;
@@ -11,9 +18,9 @@ use grit_couple::world::World;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::CliError;
-use crate::cli::RunArgs;
+use crate::cli::{ResumeArgs, RunArgs};
 use crate::frame;
-use crate::output::{OutputError, RunFile};
+use crate::output::{FileSummary, OutputError, RunFile, checkpoint};
 use crate::report::{self, CaseRecorder};
 use crate::scene_file;
 
@@ -108,8 +115,18 @@ impl fmt::Display for RunSummary {
     }
 }
 
-/// Runs the scene of `args`.
+/// Checkpoints kept in a file (the newest ones; older ones are removed when a new one is
+/// complete, so a run killed while writing one still has the one before).
+pub const CHECKPOINTS_KEPT: usize = 2;
+
+/// Runs the scene of `args` (never interrupted).
 pub fn run(args: &RunArgs) -> Result<RunSummary, CliError> {
+    run_until_stopped(args, &AtomicBool::new(false))
+}
+
+/// Runs the scene of `args`; when `stop` becomes true the run ends after the current step with
+/// a snapshot and a checkpoint and returns [`CliError::Interrupted`].
+pub fn run_until_stopped(args: &RunArgs, stop: &AtomicBool) -> Result<RunSummary, CliError> {
     let mut loaded = scene_file::load(&args.scene)?;
     if let Some(t) = args.end_time {
         if !(t.is_finite() && t > 0.0) {
@@ -131,8 +148,14 @@ pub fn run(args: &RunArgs) -> Result<RunSummary, CliError> {
             })
         })?;
     }
+    let pool = thread_pool(args.threads)?;
+    pool.install(|| run_loaded(&loaded, &out, !args.quiet, stop))
+}
+
+/// A rayon pool of `threads` workers (rayon's choice when `None`).
+fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CliError> {
     let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = args.threads {
+    if let Some(n) = threads {
         if n == 0 {
             return Err(CliError::Argument(
                 "--threads 0: give at least 1 thread".to_string(),
@@ -140,22 +163,133 @@ pub fn run(args: &RunArgs) -> Result<RunSummary, CliError> {
         }
         builder = builder.num_threads(n);
     }
-    let pool = builder
+    builder
         .build()
-        .map_err(|e| CliError::Argument(format!("thread pool: {e}")))?;
-    pool.install(|| run_loaded(&loaded, &out, !args.quiet))
+        .map_err(|e| CliError::Argument(format!("thread pool: {e}")))
 }
 
-/// The time loop, inside the thread pool.
+/// Continues the run in `args.file` from its last complete checkpoint to the scene's end time
+/// (or `--end-time`), appending snapshots and series rows to the same file. Refuses a file
+/// without a checkpoint, a checkpoint of another grit version, and a scene changed other than
+/// in its end time.
+pub fn resume(args: &ResumeArgs, stop: &AtomicBool) -> Result<RunSummary, CliError> {
+    let path = &args.file;
+    let summary = FileSummary::read(path)?;
+    let Some(at) = summary
+        .checkpoints
+        .iter()
+        .rev()
+        .find(|c| c.complete)
+        .cloned()
+    else {
+        return Err(CliError::Resume(format!(
+            "{} holds no complete checkpoint (written by a grit without checkpoints, or killed \
+             before the first one): start the run again with `grit run`",
+            path.display()
+        )));
+    };
+    let base_dir = match &args.scene_dir {
+        Some(d) => d.clone(),
+        None => summary
+            .scene_dir
+            .clone()
+            .map(PathBuf::from)
+            .unwrap_or_else(|| {
+                path.parent()
+                    .filter(|d| !d.as_os_str().is_empty())
+                    .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+            }),
+    };
+    let mut scene = scene_file::parse(&summary.scene_text, path)?;
+    if let Some(t) = args.end_time {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(CliError::Argument(format!(
+                "--end-time {t}: give a time > 0 in seconds"
+            )));
+        }
+        scene.end_time = t;
+    }
+    if at.time >= scene.end_time * (1.0 - 1e-12) {
+        return Err(CliError::Resume(format!(
+            "{} already reached t = {:e} s (end time {:e} s): pass a later --end-time to go on",
+            path.display(),
+            at.time,
+            scene.end_time
+        )));
+    }
+    let loaded = scene_file::LoadedScene {
+        scene,
+        text: summary.scene_text.clone(),
+        path: path.clone(),
+        base_dir,
+    };
+    let pool = thread_pool(args.threads)?;
+    pool.install(|| resume_loaded(&loaded, path, &at, !args.quiet, stop))
+}
+
+/// The resumed run, inside the thread pool.
+fn resume_loaded(
+    loaded: &scene_file::LoadedScene,
+    path: &Path,
+    at: &checkpoint::CheckpointInfo,
+    progress: bool,
+    stop: &AtomicBool,
+) -> Result<RunSummary, CliError> {
+    // The header (meshes, series columns) depends on the scene only.
+    let fresh = World::from_scene(&loaded.scene, &loaded.base_dir)?;
+    let header = frame::header(&fresh, &loaded.text);
+    drop(fresh);
+    let (file, cp) = RunFile::resume(path, &header, at)?;
+    let world = World::restore(&loaded.scene, &loaded.base_dir, &cp)
+        .map_err(|e| CliError::Resume(format!("cannot resume {}: {e}", path.display())))?;
+    tracing::info!(
+        time = at.time,
+        steps = at.steps,
+        "resuming from the checkpoint of snapshot {}",
+        at.snapshot
+    );
+    drive(
+        loaded,
+        world,
+        file,
+        at.next_output,
+        at.time,
+        path,
+        progress,
+        stop,
+    )
+}
+
+/// A new run, inside the thread pool.
 fn run_loaded(
     loaded: &scene_file::LoadedScene,
     out: &Path,
     progress: bool,
+    stop: &AtomicBool,
+) -> Result<RunSummary, CliError> {
+    let world = World::from_scene(&loaded.scene, &loaded.base_dir)?;
+    let mut file = RunFile::create(out, &frame::header(&world, &loaded.text))?;
+    let dir = std::fs::canonicalize(&loaded.base_dir).unwrap_or_else(|_| loaded.base_dir.clone());
+    file.write_root_text("scene_dir", &dir.to_string_lossy())?;
+    file.write_snapshot(&frame::frame(&world))?;
+    file.write_checkpoint(&world.checkpoint(), 1, CHECKPOINTS_KEPT)?;
+    drive(loaded, world, file, 1, 0.0, out, progress, stop)
+}
+
+/// The time loop from output counter `k` (the next regular snapshot is at `k * every`), with
+/// the last checkpoint at `last_checkpoint` [s].
+#[allow(clippy::too_many_arguments)]
+fn drive(
+    loaded: &scene_file::LoadedScene,
+    mut world: World,
+    mut file: RunFile,
+    mut k: u64,
+    mut last_checkpoint: f64,
+    out: &Path,
+    progress: bool,
+    stop: &AtomicBool,
 ) -> Result<RunSummary, CliError> {
     let scene = &loaded.scene;
-    let mut world = World::from_scene(scene, &loaded.base_dir)?;
-    let mut file = RunFile::create(out, &frame::header(&world, &loaded.text))?;
-    file.write_snapshot(&frame::frame(&world))?;
     let bar = if progress {
         ProgressBar::new(1000)
     } else {
@@ -167,9 +301,10 @@ fn run_loaded(
     );
     let end = scene.end_time;
     let every = scene.output.every;
+    let checkpoint_every = scene.output.checkpoint_every;
     let start = Instant::now();
     let mut particle_steps = 0.0;
-    let mut series_error: Option<OutputError> = None;
+    let mut interrupted = false;
     // One report recorder per body that carries wear models.
     let mut recorders: Vec<CaseRecorder> = world
         .bodies()
@@ -178,30 +313,38 @@ fn run_loaded(
         .filter(|(_, b)| b.ledger.is_some())
         .map(|(i, _)| CaseRecorder::new(i, end))
         .collect();
-    let mut k = 1u64;
-    while world.time() < end * (1.0 - 1e-12) {
+    while world.time() < end * (1.0 - 1e-12) && !interrupted {
         let target = (k as f64 * every).min(end);
-        world.run_until(target, |w, s| {
+        while let Some(s) = world.step_to(target)? {
             particle_steps += (s.fluid_count + s.grain_count) as f64;
             for r in &mut recorders {
-                r.observe(w, s);
+                r.observe(&world, &s);
             }
-            if series_error.is_none()
-                && let Err(e) = file.append_series(frame::series_row(w, s))
-            {
-                series_error = Some(e);
-            }
+            file.append_series(frame::series_row(&world, &s))?;
             bar.set_position((1000.0 * s.time / end) as u64);
             bar.set_message(format!(
                 "t {:.3e} s  dt {:.2e} s ({})  fluid {}  grains {}",
                 s.time, s.dt, s.limit, s.fluid_count, s.grain_count
             ));
-        })?;
-        if let Some(e) = series_error.take() {
-            return Err(e.into());
+            if stop.load(Ordering::SeqCst) {
+                interrupted = true;
+                break;
+            }
         }
         file.write_snapshot(&frame::frame(&world))?;
-        k += 1;
+        let t = world.time();
+        if t >= target * (1.0 - 1e-12) {
+            k += 1;
+        }
+        let at_end = t >= end * (1.0 - 1e-12);
+        let due = match checkpoint_every {
+            Some(c) if c > 0.0 => (t / c).floor() > (last_checkpoint / c).floor(),
+            _ => true,
+        };
+        if due || at_end || interrupted {
+            file.write_checkpoint(&world.checkpoint(), k, CHECKPOINTS_KEPT)?;
+            last_checkpoint = t;
+        }
     }
     bar.finish_and_clear();
     let wall_s = start.elapsed().as_secs_f64();
@@ -212,6 +355,13 @@ fn run_loaded(
         .collect();
     let snapshots = file.snapshot_count();
     file.finish(&finals)?;
+    if interrupted {
+        return Err(CliError::Interrupted {
+            file: out.to_path_buf(),
+            time: world.time(),
+            steps: world.steps(),
+        });
+    }
     let reports = write_reports(&recorders, &world, out)?;
     let mut wear = Vec::new();
     for b in world.bodies() {

@@ -10,16 +10,20 @@
 //! /snapshots/<k>/   attribute time [s]; fluid/{position, velocity, connectivity, <scalars>},
 //!                   grains/{...}, mesh/<body>/{vertices (if moving), <per-triangle fields>}
 //! /series/          time [s], dt [s] and one column per declared quantity, one row per step
+//! /checkpoint/<k>/  the world's state taken with snapshot k, to resume bit for bit ([`checkpoint`])
 //! ```
 //! Every array is chunked and deflate-compressed; the file is flushed after each snapshot, so an
 //! interrupted run leaves a readable file holding every complete snapshot.
 
+pub mod checkpoint;
 mod error;
 mod model;
 mod reader;
+mod resume;
 mod writer;
 pub mod xdmf;
 
+pub use checkpoint::CheckpointInfo;
 pub use error::OutputError;
 pub use model::{
     MeshFields, MeshGeometry, NamedScalars, NamedVectors, OutputFrame, PointSet, RunHeader,

@@ -6,6 +6,7 @@ use glam::DVec3;
 use hdf5::types::VarLenUnicode;
 
 use super::OutputError;
+use super::checkpoint::CheckpointInfo;
 use super::writer::h5;
 
 /// One snapshot of a run file.
@@ -51,6 +52,10 @@ pub struct FileSummary {
     pub series_columns: Vec<String>,
     /// Rows of the series.
     pub series_rows: usize,
+    /// Checkpoints by snapshot index (complete or not).
+    pub checkpoints: Vec<CheckpointInfo>,
+    /// `scene_dir` attribute: the folder the scene's relative paths start from, if recorded.
+    pub scene_dir: Option<String>,
 }
 
 fn text_attr(file: &hdf5::File, name: &str, path: &Path) -> Result<String, OutputError> {
@@ -137,6 +142,8 @@ impl FileSummary {
         let mut series_columns = series.member_names().map_err(h5(path, "series"))?;
         series_columns.sort();
         let series_rows = rows(&series, "time");
+        let checkpoints = super::checkpoint::list(&file, path)?;
+        let scene_dir = text_attr(&file, "scene_dir", path).ok();
         Ok(Self {
             version,
             scene_name,
@@ -145,6 +152,8 @@ impl FileSummary {
             meshes,
             series_columns,
             series_rows,
+            checkpoints,
+            scene_dir,
         })
     }
 }

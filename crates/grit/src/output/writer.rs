@@ -6,6 +6,9 @@ use std::path::{Path, PathBuf};
 use glam::DVec3;
 use hdf5::types::VarLenUnicode;
 
+use grit_couple::world::WorldCheckpoint;
+
+use super::checkpoint::{self, CheckpointInfo};
 use super::xdmf::{self, GridRecord, MeshRecord, SnapshotRecord};
 use super::{
     MeshFields, NamedScalars, NamedVectors, OutputError, OutputFrame, PointSet, RunHeader,
@@ -60,7 +63,7 @@ fn check_name(field: &str, name: &str, nested: bool) -> Result<(), OutputError> 
 }
 
 /// The group that holds dataset `name` (creating `a/b` for `a/b/c`) and the last part of it.
-fn parent_group<'a>(
+pub(crate) fn parent_group<'a>(
     root: &hdf5::Group,
     name: &'a str,
     path: &Path,
@@ -79,7 +82,7 @@ fn parent_group<'a>(
 }
 
 /// Writes a string attribute.
-fn write_text_attr(
+pub(crate) fn write_text_attr(
     location: &hdf5::Location,
     name: &str,
     text: &str,
@@ -97,7 +100,7 @@ fn write_text_attr(
 }
 
 /// Writes a scalar f64 attribute.
-fn write_f64_attr(
+pub(crate) fn write_f64_attr(
     location: &hdf5::Location,
     name: &str,
     value: f64,
@@ -112,7 +115,7 @@ fn write_f64_attr(
 
 /// Creates a chunked, compressed dataset of `rows` x `cols` (`cols` = 1: one-dimensional) and
 /// writes `data` (row-major) into it.
-fn write_array<T: hdf5::H5Type>(
+pub(crate) fn write_array<T: hdf5::H5Type>(
     group: &hdf5::Group,
     name: &str,
     data: &[T],
@@ -514,6 +517,103 @@ impl RunFile {
             scalars,
             vectors,
         })
+    }
+
+    /// Writes `checkpoint` as `/checkpoint/<k>/` for the last snapshot k written (see
+    /// [`super::checkpoint`]), with `next_output` the output counter of the next regular
+    /// snapshot, keeping the newest `keep` checkpoints; flushes.
+    pub fn write_checkpoint(
+        &mut self,
+        checkpoint: &WorldCheckpoint,
+        next_output: u64,
+        keep: usize,
+    ) -> Result<(), OutputError> {
+        self.write_pending_series()?;
+        let snapshot = self.snapshots.len().saturating_sub(1);
+        checkpoint::write(
+            &self.file,
+            &self.path,
+            snapshot,
+            next_output,
+            checkpoint,
+            keep,
+        )
+    }
+
+    /// Writes a text attribute on the file's root (e.g. `scene_dir`).
+    pub fn write_root_text(&self, name: &str, text: &str) -> Result<(), OutputError> {
+        if self.file.attr(name).is_ok() {
+            self.file.delete_attr(name).map_err(h5(&self.path, name))?;
+        }
+        write_text_attr(&self.file, name, text, &self.path)
+    }
+
+    /// Reopens the run file at `path` to continue from its checkpoint `at` (a complete one of
+    /// [`super::checkpoint::list`]): removes the snapshots and checkpoints after it, cuts the
+    /// series to the checkpoint's step count and removes the final per-triangle fields (the
+    /// resumed run writes them again), and returns the file with the checkpoint.
+    pub fn resume(
+        path: &Path,
+        header: &RunHeader,
+        at: &CheckpointInfo,
+    ) -> Result<(Self, WorldCheckpoint), OutputError> {
+        let file = hdf5::File::open_rw(path).map_err(h5(path, "/"))?;
+        let cp = checkpoint::read(&file, path, at.snapshot)?;
+        let snaps = file.group("snapshots").map_err(h5(path, "snapshots"))?;
+        let later = |g: &hdf5::Group, what: &str| -> Result<(), OutputError> {
+            for name in g.member_names().map_err(h5(path, what))? {
+                if name.parse::<usize>().is_ok_and(|k| k > at.snapshot) {
+                    g.unlink(&name).map_err(h5(path, &name))?;
+                }
+            }
+            Ok(())
+        };
+        later(&snaps, "snapshots")?;
+        if file.link_exists(checkpoint::CHECKPOINT_GROUP) {
+            let g = file
+                .group(checkpoint::CHECKPOINT_GROUP)
+                .map_err(h5(path, checkpoint::CHECKPOINT_GROUP))?;
+            later(&g, checkpoint::CHECKPOINT_GROUP)?;
+        }
+        let rows = at.steps as usize;
+        let series = file.group("series").map_err(h5(path, "series"))?;
+        for name in series.member_names().map_err(h5(path, "series"))? {
+            let ds = series.dataset(&name).map_err(h5(path, &name))?;
+            let have = ds.shape().first().copied().unwrap_or(0);
+            if have < rows {
+                return Err(OutputError::Invalid {
+                    field: format!("series/{name}"),
+                    message: format!(
+                        "{have} rows but the checkpoint is at step {rows}: the file is damaged"
+                    ),
+                });
+            }
+            ds.resize(rows).map_err(h5(path, &name))?;
+        }
+        let meshes = file.group("mesh").map_err(h5(path, "mesh"))?;
+        for body in meshes.member_names().map_err(h5(path, "mesh"))? {
+            let g = meshes.group(&body).map_err(h5(path, &body))?;
+            for m in g.member_names().map_err(h5(path, &body))? {
+                if m != "vertices" && m != "triangles" {
+                    g.unlink(&m).map_err(h5(path, &m))?;
+                }
+            }
+        }
+        let mut snapshots = Vec::with_capacity(at.snapshot + 1);
+        for k in 0..=at.snapshot {
+            snapshots.push(super::resume::snapshot_record(&snaps, k, path)?);
+        }
+        let run = Self {
+            file,
+            path: path.to_path_buf(),
+            header: header.clone(),
+            snapshots,
+            series_rows: rows,
+            pending: Vec::new(),
+        };
+        run.flush()?;
+        run.write_xdmf()?;
+        Ok((run, cp))
     }
 
     /// Flushes the queued series rows and the HDF5 file to disk.
