@@ -13,6 +13,7 @@ fn quartz() -> DemMaterial {
 }
 
 struct Outcome {
+    positions: Vec<DVec3>,
     restitution: f64,
     impact_grains_max: usize,
     impact_substeps: usize,
@@ -78,6 +79,7 @@ fn head_on(e: f64, meet: f64, bystanders: usize) -> Outcome {
     }
     let rel_after = grains.velocity[1].x - grains.velocity[0].x;
     Outcome {
+        positions: grains.position.clone(),
         restitution: rel_after / (2.0 * v),
         impact_grains_max: imax,
         impact_substeps: subs,
@@ -117,4 +119,16 @@ fn only_the_impacting_grains_are_substepped() {
     assert_eq!(o.impact_grains_max, 2);
     assert!(o.impact_substeps > 20, "{} sub-steps", o.impact_substeps);
     assert!((o.restitution - 0.5).abs() < 0.005);
+}
+
+#[test]
+fn impact_substepping_is_the_same_for_any_thread_count() {
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| head_on(0.5, 2.97, 2000).positions)
+    };
+    assert_eq!(run(1), run(2));
 }
