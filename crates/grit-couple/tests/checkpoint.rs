@@ -11,7 +11,8 @@ use grit_couple::scene::Scene;
 use grit_couple::world::{RestoreError, World, WorldCheckpoint, WorldError};
 use grit_dem::solver::ColumnData;
 
-/// A vertical jet (d = 6 mm, V = 4 m/s, 1 % quartz) onto a steel plate, emitting all run long.
+/// A vertical jet (d = 6 mm, V = 4 m/s, 1 % quartz, two-way coupling, wet restitution) onto a
+/// steel plate, emitting all run long.
 const JET: &str = r#"
 Scene(
   name: "checkpoint-jet", end_time: 0.004, gravity: (0, 0, -9.81),
@@ -26,7 +27,7 @@ Scene(
                diffusion: DeltaSph(0.1))),
   grains: Some((material: "quartz", diameter: Uniform(min: 2.0e-4, max: 4.0e-4),
                 contact: Hertz(restitution: 0.5))),
-  coupling: (mode: OneWay),
+  coupling: (mode: TwoWay, wet_restitution: Legendre2006),
   bodies: [ (name: "plate", mesh: Box(min: (-0.009, -0.009, -0.004), max: (0.009, 0.009, 0.0)),
              material: "steel", wear: [Finnie((k: 2.0, psi: 2.0))]) ],
   emitters: [ Jet((origin: (0, 0, 0.003), direction: (0, 0, -1), diameter: 0.006, speed: 4.0,

@@ -8,7 +8,8 @@
 //! velocities, accelerations, ghost pressure/density/velocity, forces); the grains in memory
 //! order with parcel weights, id counter and layout version; the DEM solver's Verlet list with
 //! contact histories, wall contact histories and step count ([`grit_dem::DemSolver::save_state`]);
-//! each body's pose, velocities, angular momentum, fluid forces and impact count; each jet's
+//! each body's pose, velocities, angular momentum, fluid and grain loads, impact and sliding
+//! counts; the grain-wall contacts in progress of the wet restitution; each jet's
 //! layer and grain counters (its random numbers are counter-based, so the counters are the
 //! generator's whole state); the fluid and grain mass ledgers; and each body's wear ledger
 //! (typed, in [`WorldCheckpoint::wear`]).
@@ -16,7 +17,7 @@
 //! Not saved, because every step rebuilds it before use: the SPH cell grids and scratch arrays,
 //! the coupling kernel's grid, and the DEM pair-pass scratch. The World never reorders particles
 //! in memory, so there is no reorder phase to carry. The impacts of the last step (an output of
-//! that step) start empty after a restore.
+//! that step) and the wet rebounds of the last step start empty after a restore.
 //!
 //! Safety of a resume: the checkpoint holds the crate version and the scene in a normalised text
 //! form (its `Debug` text with `end_time`, `output.file` and `output.checkpoint_every` blanked:
@@ -277,7 +278,10 @@ impl World {
             );
             c.put_vec3(format!("{p}/fluid_force"), &[b.fluid_force]);
             c.put_vec3(format!("{p}/triangle_fluid_force"), &b.triangle_fluid_force);
+            c.put_vec3(format!("{p}/grain_force"), &[b.grain_force]);
+            c.put_vec3(format!("{p}/grain_torque"), &[b.grain_torque]);
             c.put_u64(format!("{p}/impacts"), vec![b.impacts]);
+            c.put_u64(format!("{p}/sliding_records"), vec![b.sliding_records]);
         }
         for (k, j) in self.jets.iter().enumerate() {
             let st = j.state();
@@ -291,6 +295,23 @@ impl World {
                 st.recent.iter().map(|r| r.1).collect(),
             );
         }
+        // Grain-wall contacts in progress (wet restitution), in key order.
+        c.put_u64(
+            "wet_onsets/grain",
+            self.wet_onsets.keys().map(|k| k.0).collect(),
+        );
+        c.put_u64(
+            "wet_onsets/body",
+            self.wet_onsets.keys().map(|k| k.1 as u64).collect(),
+        );
+        c.put_f64(
+            "wet_onsets/approach_speed",
+            self.wet_onsets.values().map(|o| o.approach_speed).collect(),
+        );
+        c.put_bool(
+            "wet_onsets/wet",
+            &self.wet_onsets.values().map(|o| o.wet).collect::<Vec<_>>(),
+        );
         put_ledger(&mut c, "ledger/fluid", &self.fluid_ledger);
         put_ledger(&mut c, "ledger/grains", &self.grain_ledger);
         WorldCheckpoint {
@@ -474,7 +495,10 @@ impl World {
                     Some(b.triangle_fluid_force.len()),
                 )
                 .map_err(col)?;
+            b.grain_force = one("grain_force")?;
+            b.grain_torque = one("grain_torque")?;
             b.impacts = c.scalar_u64(&format!("{p}/impacts")).map_err(col)?;
+            b.sliding_records = c.scalar_u64(&format!("{p}/sliding_records")).map_err(col)?;
             match (&mut b.ledger, &cp.wear[k]) {
                 (Some(l), Some(saved)) => {
                     if l.triangles() != saved.triangles() || l.models() != saved.models() {
@@ -508,11 +532,34 @@ impl World {
                 recent: pts.into_iter().zip(radii).collect(),
             });
         }
+        let grain = c.u64("wet_onsets/grain", None).map_err(col)?;
+        let n = Some(grain.len());
+        let body = c.u64("wet_onsets/body", n).map_err(col)?;
+        let speed = c.f64("wet_onsets/approach_speed", n).map_err(col)?;
+        let wet = c.bools("wet_onsets/wet", n).map_err(col)?;
+        self.wet_onsets.clear();
+        for k in 0..grain.len() {
+            if body[k] as usize >= self.bodies.len() {
+                return Err(col(StateError::Value {
+                    name: "wet_onsets/body".into(),
+                    index: k,
+                    value: body[k],
+                }));
+            }
+            self.wet_onsets.insert(
+                (grain[k], body[k] as usize),
+                super::WetOnset {
+                    approach_speed: speed[k],
+                    wet: wet[k],
+                },
+            );
+        }
         self.fluid_ledger = take_ledger(c, "ledger/fluid").map_err(col)?;
         self.grain_ledger = take_ledger(c, "ledger/grains").map_err(col)?;
         self.time = time;
         self.steps = steps;
         self.impacts.clear();
+        self.wet_rebounds.clear();
         Ok(())
     }
 }
