@@ -22,6 +22,7 @@ register! {
     couple_jet_plate::CoupleJetPlate,
     couple_settling::CoupleSettling,
     couple_jet_grains_plate::CoupleJetGrainsPlate,
+    couple_cup::CoupleCup,
     pelton::Pelton,
     sph_hydrostatic::SphHydrostatic,
     sph_dam_break::SphDamBreak,
