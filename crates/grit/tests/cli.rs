@@ -79,8 +79,10 @@ fn check_reports_syntax_errors_at_line_and_column_and_validation_problems_by_pat
     assert!(text.contains("sound speed"), "{text}");
 }
 
-/// Every dataset of a file with its raw bytes (f64 and u32 datasets), sorted by path.
+/// Every dataset of a file with its raw bytes (f64, u64 and u32 datasets, checkpoints included),
+/// sorted by path.
 fn contents(path: &Path) -> Vec<(String, Vec<u8>)> {
+    use hdf5::types::{FloatSize, IntSize, TypeDescriptor};
     fn walk(g: &hdf5::Group, prefix: &str, out: &mut Vec<(String, Vec<u8>)>) {
         for name in g.member_names().unwrap() {
             let full = format!("{prefix}/{name}");
@@ -89,11 +91,20 @@ fn contents(path: &Path) -> Vec<(String, Vec<u8>)> {
                 continue;
             }
             let ds = g.dataset(&name).unwrap();
-            let bytes = if let Ok(v) = ds.read_raw::<f64>() {
-                v.iter().flat_map(|x| x.to_le_bytes()).collect()
-            } else {
-                let v: Vec<u32> = ds.read_raw().unwrap();
-                v.iter().flat_map(|x| x.to_le_bytes()).collect()
+            // By stored type: HDF5 would convert integers to f64 (and u64 to u32) silently.
+            let bytes = match ds.dtype().unwrap().to_descriptor().unwrap() {
+                TypeDescriptor::Float(FloatSize::U8) => {
+                    let v: Vec<f64> = ds.read_raw().unwrap();
+                    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+                }
+                TypeDescriptor::Unsigned(IntSize::U8) => {
+                    let v: Vec<u64> = ds.read_raw().unwrap();
+                    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+                }
+                _ => {
+                    let v: Vec<u32> = ds.read_raw().unwrap();
+                    v.iter().flat_map(|x| x.to_le_bytes()).collect()
+                }
             };
             out.push((full, bytes));
         }
