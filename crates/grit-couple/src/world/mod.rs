@@ -289,6 +289,20 @@ impl World {
         } = self.coupling_forces();
         stats.fluid_grain_interactions = pairs;
         drop(span);
+        // The grains' reaction adds to the fluid's acceleration: the adaptive step must also
+        // respect grit-sph's force limit with it (dense two-way loading).
+        if let (TimeStepSpec::Adaptive { .. }, Some(extra), Some(s)) =
+            (self.scene.time_step, fluid_extra.as_deref(), &self.sph)
+            && s.fluid.rates_valid
+        {
+            let (with_extra, _) = s.solver.limits(&s.fluid, Some(extra)).min();
+            if with_extra.is_finite() && with_extra > 0.0 && with_extra < dt {
+                dt = with_extra;
+                limit = "force";
+                stats.dt = dt;
+                stats.limit = limit;
+            }
+        }
         let t_coupled = Instant::now();
 
         // Fluid.
