@@ -150,6 +150,17 @@ fn run_to_half_then_resume_equals_the_straight_run_bit_for_bit() {
             "{name} differs between the straight and the resumed run"
         );
     }
+    // The ParaView sidecar too (up to the file name inside it).
+    let xdmf = |p: &Path, name: &str| {
+        std::fs::read_to_string(p.with_extension("xdmf"))
+            .unwrap()
+            .replace(name, "run.h5")
+    };
+    assert_eq!(
+        xdmf(&straight, "straight.h5"),
+        xdmf(&split, "split.h5"),
+        "XDMF sidecars differ"
+    );
     let s = FileSummary::read(&split).unwrap();
     assert_eq!(s.snapshots.len(), 5);
     assert_eq!(

@@ -239,9 +239,10 @@ fn resume_loaded(
     let fresh = World::from_scene(&loaded.scene, &loaded.base_dir)?;
     let header = frame::header(&fresh, &loaded.text);
     drop(fresh);
-    let (file, cp) = RunFile::resume(path, &header, at)?;
+    let (mut file, cp) = RunFile::resume(path, &header, at)?;
     let world = World::restore(&loaded.scene, &loaded.base_dir, &cp)
         .map_err(|e| CliError::Resume(format!("cannot resume {}: {e}", path.display())))?;
+    file.align_records(&frame::frame(&world))?;
     tracing::info!(
         time = at.time,
         steps = at.steps,

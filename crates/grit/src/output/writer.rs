@@ -616,6 +616,43 @@ impl RunFile {
         Ok((run, cp))
     }
 
+    /// Orders the field names of the snapshot records read back by [`RunFile::resume`] like
+    /// those of `frame` (the order the writer used), so the XDMF sidecar of a resumed run is the
+    /// straight run's; names `frame` lacks keep their (sorted) place at the end.
+    pub fn align_records(&mut self, frame: &OutputFrame) -> Result<(), OutputError> {
+        fn order(names: &mut [String], like: &[String]) {
+            names.sort_by_key(|n| like.iter().position(|l| l == n).unwrap_or(usize::MAX));
+        }
+        let names = |p: &Option<PointSet>| -> Vec<String> {
+            p.as_ref()
+                .map(|p| p.scalars.iter().map(|s| s.name.clone()).collect())
+                .unwrap_or_default()
+        };
+        let (fluid, grains) = (names(&frame.fluid), names(&frame.grains));
+        for r in &mut self.snapshots {
+            if let Some(g) = &mut r.fluid {
+                order(&mut g.scalars, &fluid);
+            }
+            if let Some(g) = &mut r.grains {
+                order(&mut g.scalars, &grains);
+            }
+            let mut meshes = Vec::with_capacity(r.meshes.len());
+            for m in &frame.meshes {
+                if let Some(k) = r.meshes.iter().position(|x| x.name == m.name) {
+                    let mut rec = r.meshes.remove(k);
+                    let s: Vec<String> = m.scalars.iter().map(|x| x.name.clone()).collect();
+                    let v: Vec<String> = m.vectors.iter().map(|x| x.name.clone()).collect();
+                    order(&mut rec.scalars, &s);
+                    order(&mut rec.vectors, &v);
+                    meshes.push(rec);
+                }
+            }
+            meshes.append(&mut r.meshes);
+            r.meshes = meshes;
+        }
+        self.write_xdmf()
+    }
+
     /// Flushes the queued series rows and the HDF5 file to disk.
     pub fn flush(&self) -> Result<(), OutputError> {
         self.file.flush().map_err(h5(&self.path, "/"))
