@@ -26,6 +26,39 @@ pub(crate) struct PhaseConst {
     pub alpha: f64,
 }
 
+/// Per-particle data of the pair loop, copied into the fluid grid's cell order once per
+/// evaluation so that a gather streams one array (`PairContext::packed`, indexed by slot).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct PairData {
+    /// Velocity, m/s.
+    pub velocity: DVec3,
+    /// p / rho^2, m^5/(kg s^2).
+    pub p_over_rho2: f64,
+    /// 1 / rho, m^3/kg.
+    pub inv_density: f64,
+    /// Density, kg/m^3.
+    pub density: f64,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Sound speed, m/s.
+    pub sound: f64,
+}
+
+impl PairData {
+    /// The pair data of fluid particle `j`.
+    pub(crate) fn of(v: DVec3, rho: f64, p: f64, m: f64, c: f64) -> Self {
+        let inv = 1.0 / rho;
+        Self {
+            velocity: v,
+            p_over_rho2: p * inv * inv,
+            inv_density: inv,
+            density: rho,
+            mass: m,
+            sound: c,
+        }
+    }
+}
+
 /// Everything the pair loop reads.
 pub(crate) struct PairContext<'a> {
     pub kernel: WendlandC2,
@@ -45,6 +78,14 @@ pub(crate) struct PairContext<'a> {
     /// Renormalised density gradients (Antuono diffusion only; empty otherwise), kg/m^4.
     pub density_gradient: &'a [DVec3],
     pub grid: &'a CellGrid,
+    /// [`PairData`] of the fluid in the grid's cell order (slot k is particle
+    /// `grid.cell_order()[k]`).
+    pub packed: &'a [PairData],
+    /// [`PairData`] of the fluid in index order.
+    pub own: &'a [PairData],
+    /// Whether every particle has phase 0 of a single-phase setting (skips per-pair phase
+    /// lookups).
+    pub single_phase: bool,
     pub walls: &'a [WallSet],
     pub wall_grids: &'a [CellGrid],
     /// Thin-wall occlusion lists (`wall_occlusion.rs`).
@@ -61,62 +102,100 @@ pub(crate) struct Rates {
 }
 
 impl PairContext<'_> {
-    /// Contribution of fluid neighbour j to particle i.
-    #[inline]
-    fn fluid_pair(&self, i: usize, j: usize, d: DVec3, r2: f64, pi_over: f64, out: &mut Rates) {
+    /// Contribution of fluid neighbour j (its [`PairData`] `pj`) to particle i (its data `me`,
+    /// phase constants `ci`): the same terms as the formulas in the module documentation,
+    /// with the per-pair divisions replaced by the reciprocals in [`PairData`] and one
+    /// `1/(r^2 + 0.01 h^2)` shared by the artificial viscosity (Monaghan 1992), the laminar
+    /// term (Morris 1997) and the density diffusion (Molteni-Colagrossi / Fourtakas).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn fluid_pair(
+        &self,
+        i: usize,
+        j: usize,
+        me: &PairData,
+        pj: &PairData,
+        ci: &PhaseConst,
+        d: DVec3,
+        r2: f64,
+        out: &mut Rates,
+    ) {
         let r = r2.sqrt();
         let grad = self.kernel.gradient(d, r);
-        let v_ij = self.velocity[i] - self.velocity[j];
-        let (rho_i, rho_j) = (self.density[i], self.density[j]);
-        let m_j = self.mass[j];
+        let v_ij = me.velocity - pj.velocity;
+        let m_j = pj.mass;
         let vdg = v_ij.dot(grad);
         out.density_rate += m_j * vdg;
-        let (pi, pj) = (
-            &self.phases[self.phase[i] as usize],
-            &self.phases[self.phase[j] as usize],
-        );
-        let alpha = 0.5 * (pi.alpha + pj.alpha);
+        let (cj, same_phase) = if self.single_phase {
+            (ci, true)
+        } else {
+            let pj_phase = self.phase[j];
+            (&self.phases[pj_phase as usize], pj_phase == self.phase[i])
+        };
         let h = self.kernel.h;
-        let visc = artificial_viscosity(
-            alpha,
-            v_ij,
-            d,
-            r2,
-            0.5 * (self.sound[i] + self.sound[j]),
-            0.5 * (rho_i + rho_j),
-            h,
-            self.eta2,
-        );
-        let pterm = pi_over + self.pressure[j] / (rho_j * rho_j) + visc;
+        let inv_r2e = 1.0 / (r2 + self.eta2);
+        // Monaghan (1992) artificial viscosity, approaching pairs only.
+        let vr = v_ij.dot(d);
+        let alpha = 0.5 * (ci.alpha + cj.alpha);
+        let visc = if vr < 0.0 && alpha != 0.0 {
+            // -alpha c_ij h mu_ij / rho_ij with c_ij, rho_ij pair means.
+            alpha * h * (me.sound + pj.sound) * (-vr) * inv_r2e / (me.density + pj.density)
+        } else {
+            0.0
+        };
+        let pterm = me.p_over_rho2 + pj.p_over_rho2 + visc;
         out.acceleration -= grad * (m_j * pterm);
         out.energy_rate += 0.5 * m_j * pterm * vdg;
         let r_dot_grad = d.dot(grad);
-        if pi.mu > 0.0 || pj.mu > 0.0 {
-            out.acceleration += laminar_acceleration(
-                m_j, pi.mu, pj.mu, rho_i, rho_j, r_dot_grad, r2, self.eta2, v_ij,
-            );
+        if ci.mu > 0.0 || cj.mu > 0.0 {
+            // Morris et al. (1997) eq. (8).
+            out.acceleration += v_ij
+                * (m_j * (ci.mu + cj.mu) * me.inv_density * pj.inv_density * r_dot_grad * inv_r2e);
         }
-        if self.density_method == DensityMethod::Continuity && self.phase[i] == self.phase[j] {
-            out.density_rate += diffusion_rate(
-                self.diffusion,
-                rho_i,
-                rho_j,
-                m_j / rho_j,
-                d,
-                r2,
-                r_dot_grad,
-                h,
-                self.eta2,
-                pi.c0,
-                pi.rho0,
-                self.gravity,
-                if self.density_gradient.is_empty() {
-                    DVec3::ZERO
-                } else {
-                    self.density_gradient[i] + self.density_gradient[j]
-                },
-                grad,
-            );
+        if self.density_method == DensityMethod::Continuity && same_phase {
+            let v_j = m_j * pj.inv_density;
+            let (rho_i, rho_j) = (me.density, pj.density);
+            match self.diffusion {
+                DensityDiffusion::None => {}
+                DensityDiffusion::MolteniColagrossi { delta } => {
+                    out.density_rate +=
+                        delta * h * ci.c0 * 2.0 * (rho_j - rho_i) * (-r_dot_grad) * inv_r2e * v_j;
+                }
+                DensityDiffusion::Fourtakas { delta } => {
+                    // Hydrostatic part rho^H_j - rho^H_i = -rho_0 g . r_ij / c_0^2.
+                    let hydro = -ci.rho0 * self.gravity.dot(d) / (ci.c0 * ci.c0);
+                    out.density_rate += delta
+                        * h
+                        * ci.c0
+                        * 2.0
+                        * (rho_j - rho_i - hydro)
+                        * (-r_dot_grad)
+                        * inv_r2e
+                        * v_j;
+                }
+                DensityDiffusion::Antuono { .. } => {
+                    out.density_rate += diffusion_rate(
+                        self.diffusion,
+                        rho_i,
+                        rho_j,
+                        v_j,
+                        d,
+                        r2,
+                        r_dot_grad,
+                        h,
+                        self.eta2,
+                        ci.c0,
+                        ci.rho0,
+                        self.gravity,
+                        if self.density_gradient.is_empty() {
+                            DVec3::ZERO
+                        } else {
+                            self.density_gradient[i] + self.density_gradient[j]
+                        },
+                        grad,
+                    );
+                }
+            }
         }
     }
 
@@ -192,14 +271,14 @@ impl PairContext<'_> {
         let mut out = Rates::default();
         let xi = self.position[i];
         let support = self.kernel.support();
-        let pi_over = self.pressure[i] / (self.density[i] * self.density[i]);
-        self.grid
-            .for_each_within(self.position, xi, support, |j, d, r2| {
-                if j != i && r2 > 0.0 && !self.occlusion.blocks_fluid(i, j, d) {
-                    self.fluid_pair(i, j, d, r2, pi_over, &mut out);
-                    out.neighbours += 1;
-                }
-            });
+        let me = self.own[i];
+        let ci = &self.phases[self.phase[i] as usize];
+        self.grid.for_each_slot_within(xi, support, |k, j, d, r2| {
+            if j != i && r2 > 0.0 && !self.occlusion.blocks_fluid(i, j, d) {
+                self.fluid_pair(i, j, &me, &self.packed[k], ci, d, r2, &mut out);
+                out.neighbours += 1;
+            }
+        });
         for (wall, grid) in self.walls.iter().zip(self.wall_grids) {
             grid.for_each_within(&wall.position, xi, support, |w, d, r2| {
                 if r2 > 0.0 {

@@ -12,7 +12,7 @@ use crate::cell_grid::CellGrid;
 use crate::eos::ResolvedEos;
 use crate::error::{ConfigError, InstabilityCause, Limit, SphError, positive};
 use crate::fluid::Fluid;
-use crate::fluid_rates::{PairContext, PhaseConst};
+use crate::fluid_rates::{PairContext, PairData, PhaseConst};
 use crate::settings::{DensityMethod, SphSettings};
 use crate::time_step::{TimeStepLimits, max_acceleration};
 use crate::wall::{WallModel, WallSet};
@@ -113,6 +113,11 @@ pub struct SphSolver {
     half_density: Vec<f64>,
     half_energy: Vec<f64>,
     last_interactions: usize,
+    /// Pair-loop data in index order and in the fluid grid's cell order.
+    own: Vec<PairData>,
+    /// Wall positions each wall grid was built from (a grid is rebuilt only when they change).
+    wall_grid_source: Vec<Vec<DVec3>>,
+    packed: Vec<PairData>,
     occlusion: crate::wall_occlusion::Occlusion,
 }
 
@@ -218,6 +223,9 @@ impl SphSolver {
             half_density: Vec::new(),
             half_energy: Vec::new(),
             last_interactions: 0,
+            own: Vec::new(),
+            wall_grid_source: Vec::new(),
+            packed: Vec::new(),
             occlusion: Default::default(),
         })
     }
@@ -391,7 +399,17 @@ impl SphSolver {
         let d = self.settings.domain;
         let s = self.kernel.support();
         self.wall_grids.resize_with(walls.len(), CellGrid::default);
-        for (wall, grid) in walls.iter().zip(self.wall_grids.iter_mut()) {
+        self.wall_grid_source.resize_with(walls.len(), Vec::new);
+        for ((wall, grid), source) in walls
+            .iter()
+            .zip(self.wall_grids.iter_mut())
+            .zip(self.wall_grid_source.iter_mut())
+        {
+            // Fixed walls: the grid of the same positions is reused (bit-identical).
+            if !wall.is_empty() && *source == wall.position {
+                continue;
+            }
+            source.clone_from(&wall.position);
             let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
             for p in &wall.position {
                 lo = lo.min(*p);
@@ -460,6 +478,7 @@ impl SphSolver {
                 .zip(&fluid.phase)
                 .map(|(r, p)| eos[*p as usize].sound_speed(*r)),
         );
+        self.pack_pair_data(fluid);
         {
             let view = FluidView {
                 position: &fluid.position,
@@ -545,6 +564,25 @@ impl SphSolver {
         Ok(t)
     }
 
+    /// Copies the pair-loop data of every particle into index order (`own`) and into the fluid
+    /// grid's cell order (`packed`).
+    fn pack_pair_data(&mut self, fluid: &Fluid) {
+        let one = |j: usize| {
+            PairData::of(
+                fluid.velocity[j],
+                fluid.density[j],
+                fluid.pressure[j],
+                fluid.mass[j],
+                self.sound[j],
+            )
+        };
+        let own: Vec<PairData> = (0..fluid.len()).map(one).collect();
+        self.packed.clear();
+        self.packed
+            .extend(self.grid.cell_order().iter().map(|&j| own[j as usize]));
+        self.own = own;
+    }
+
     fn context<'a>(&'a self, fluid: &'a Fluid, walls: &'a [WallSet]) -> PairContext<'a> {
         PairContext {
             kernel: self.kernel,
@@ -563,6 +601,9 @@ impl SphSolver {
             sound: &self.sound,
             density_gradient: &self.density_gradient,
             grid: &self.grid,
+            packed: &self.packed,
+            own: &self.own,
+            single_phase: self.consts.len() == 1,
             walls,
             wall_grids: &self.wall_grids,
             occlusion: &self.occlusion,
