@@ -8,8 +8,11 @@
 //!   interpolation / reaction spreading and the resolved/unresolved rule;
 //! - [`world`]: [`world::World::from_scene`] builds the fluid (grit-sph), grains (grit-dem),
 //!   bodies (grit-mesh) and wear ledgers (grit-wear) a scene declares, and
-//!   [`world::World::step`] advances them together (coupling -> fluid -> grains -> impacts ->
-//!   bodies -> emit/remove -> statistics).
+//!   [`world::World::step`] advances them together (coupling -> fluid -> grains -> impacts,
+//!   sliding (Archard) and wet rebounds -> bodies from fluid + grain loads -> emit/remove ->
+//!   statistics);
+//! - [`cone_cup`]: the conical test cup that turns a jet by a known angle, and the turning angle
+//!   measured from any mesh's rim.
 //!
 //! ```
 //! use grit_couple::coupling::drag::DragLaw;
