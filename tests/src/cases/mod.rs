@@ -28,6 +28,7 @@ register! {
     sph_dam_break::SphDamBreak,
     sph_poiseuille::SphPoiseuille,
     sph_jet_plate::SphJetPlate,
+    sph_spheric2::SphSpheric2,
 }
 
 /// The registered case called `name`.
