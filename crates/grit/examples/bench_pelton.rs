@@ -11,7 +11,8 @@
 //! CPU second, the machine's load, the mean fluid force along the jet over the second half of
 //! the run, the removed volume per model, the impacts, the share of the jet's grains that hit
 //! the bucket, and the stability checks (no NaN, nothing through the bucket, exact mass
-//! bookkeeping); then the change from each resolution to the next finer one as its error
+//! bookkeeping; "through" = inside the steel, plus behind the back wall for a fixed bucket);
+//! then the change from each resolution to the next finer one as its error
 //! estimate; and where the wear sits on the bucket (share per model within 0.3 d0 of the
 //! splitter tip, on the cut-out lips, on the splitter ridge; grit::report::bucket_zones).
 //! Files: `resolution.md`, `resolution.svg` and `zones.md` in the output folder, and each run's
@@ -26,6 +27,7 @@ use grit::report::resolution::{ResolutionRow, resolution_markdown, resolution_sv
 use grit::report::{CaseRecorder, report_case};
 use grit_couple::scene::MeshSpec;
 use grit_couple::world::World;
+use grit_mesh::Motion;
 use grit_mesh::bucket::BucketParams;
 
 /// The ladder, coarse to fine: (label, scene file stem).
@@ -158,7 +160,8 @@ fn run_one(
     let mut recorder = CaseRecorder::new(0, end_time);
     let mut particles = 0u64;
     let mut particle_steps = 0.0;
-    let mut through = 0u64;
+    // Sightings [inside the steel (every 20 steps), behind the back wall (every step)].
+    let mut through = [0u64; 2];
     let mut error: Option<String> = None;
     let cpu0 = cpu_seconds();
     let t0 = Instant::now();
@@ -179,15 +182,20 @@ fn run_one(
                     }
                 }
                 for (b, params) in w.bodies().iter().zip(&buckets) {
-                    if let Some(params) = params {
-                        through += pos
+                    // Behind the back wall: the signature of tunnelling on a FIXED bucket.
+                    // A runner bucket entering the jet has fluid behind it legitimately
+                    // (the jet passes its back before the bucket cuts in), so for a moving
+                    // body only the inside-the-steel test counts.
+                    if let Some(params) = params.filter(|_| matches!(b.body.motion, Motion::Fixed))
+                    {
+                        through[1] += pos
                             .iter()
-                            .filter(|p| behind_bucket(b.body.to_body(**p), params))
+                            .filter(|p| behind_bucket(b.body.to_body(**p), &params))
                             .count() as u64;
                     }
                     // Inside the steel: the full containment test every 20 steps (a ray cast).
                     if s.step % 20 == 0 {
-                        through += pos
+                        through[0] += pos
                             .iter()
                             .filter(|p| b.body.mesh.contains(b.body.to_body(**p)))
                             .count() as u64;
@@ -198,6 +206,10 @@ fn run_one(
         .map_err(|e| e.to_string())?;
     let wall_s = t0.elapsed().as_secs_f64();
     let cpu_s = cpu_seconds() - cpu0;
+    println!(
+        "{label}: through-bucket sightings: {} inside the steel, {} behind the back wall",
+        through[0], through[1]
+    );
     if let Some(e) = error {
         return Err(e);
     }
@@ -264,7 +276,7 @@ fn run_one(
         wear,
         impacts: report.summary.impacts,
         hit_share: report.summary.hit_share,
-        through_body: through,
+        through_body: through[0] + through[1],
     };
     Ok((row, zones))
 }

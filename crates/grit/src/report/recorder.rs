@@ -88,9 +88,11 @@ impl CaseRecorder {
         &self.series
     }
 
-    /// The report's input for the world at the end of the run: the body's mesh, its ledger
+    /// The report's input for the world at the end of the run: the body's mesh in its BODY
+    /// frame (positions in the summary are body-frame, also for a moving runner), its ledger
     /// (every model), the series, the histogram, the mean force and the hit share. The view
-    /// looks along the scene's first jet (along +x without a jet) with the body's +y up.
+    /// looks along the scene's first jet (along +x without a jet), turned into the body frame
+    /// at the end pose, with the body's +y up; the angle label is the jet's world angle.
     pub fn case_data(&self, world: &World, case: &str) -> Result<CaseData, ReportError> {
         let b = world.bodies().get(self.body).ok_or(ReportError::BadValue {
             field: "body".into(),
@@ -98,14 +100,10 @@ impl CaseRecorder {
             allowed: "the index of a body of the world",
         })?;
         let ledger = b.ledger.as_ref().ok_or(ReportError::NoModels)?;
+        // The body frame: on a moving body (a runner) the wear belongs to the bucket, not to
+        // where it happens to be at the end; for a fixed body the two frames coincide.
         let mesh = MeshData {
-            vertices: b
-                .body
-                .mesh
-                .vertices()
-                .iter()
-                .map(|&v| b.body.to_world(v))
-                .collect(),
+            vertices: b.body.mesh.vertices().to_vec(),
             triangles: b.body.mesh.triangles().to_vec(),
         };
         let models = ledger
@@ -122,14 +120,16 @@ impl CaseRecorder {
             EmitterSpec::Jet(j) => Some(j.direction),
             EmitterSpec::Block(_) => None,
         });
-        let view_direction = jet.unwrap_or(DVec3::X);
-        let angle_deg = view_direction.y.atan2(view_direction.x).to_degrees();
+        let jet_world = jet.unwrap_or(DVec3::X);
+        let angle_deg = jet_world.y.atan2(jet_world.x).to_degrees();
+        // Seen from the jet in the body frame (at the end pose for a moving body).
+        let view_direction = b.body.vector_to_body(jet_world);
         let smoothing_length = default_smoothing_length(&mesh, &impacts, IMPACTS_PER_DISC);
         Ok(CaseData {
             case: case.to_string(),
             angle_deg,
             view_direction,
-            view_up: b.body.vector_to_world(DVec3::Y),
+            view_up: DVec3::Y,
             mesh,
             wall_density: ledger.target().density,
             models,
