@@ -278,6 +278,53 @@ impl Scene {
                 "use 0.1",
             );
         }
+        if let crate::scene::ShiftingChoice::Fickian {
+            strength,
+            surface_threshold,
+            max_shift,
+        } = f.shifting
+        {
+            if !(strength > 0.0 && strength <= 10.0) {
+                p.push(
+                    "fluid.shifting.strength",
+                    format!("shifting coefficient A = {strength} outside (0, 10]"),
+                    "use 4 (Sun et al. 2017)",
+                );
+            }
+            if !(surface_threshold > 0.0 && surface_threshold <= 3.0) {
+                p.push(
+                    "fluid.shifting.surface_threshold",
+                    format!("free-surface threshold on div r = {surface_threshold} outside (0, 3]"),
+                    "use 2.75 (3 is the value inside a 3-D fluid)",
+                );
+            }
+            if !(max_shift > 0.0 && max_shift <= 0.5) {
+                p.push(
+                    "fluid.shifting.max_shift",
+                    format!("largest shift {max_shift} spacings per step outside (0, 0.5]"),
+                    "use 0.1",
+                );
+            }
+        }
+        for (i, phase) in f.full_stress_phases.iter().enumerate() {
+            if *phase != 0 {
+                p.push(
+                    format!("fluid.full_stress_phases[{i}]"),
+                    format!("phase {phase} does not exist: the scene's fluid is phase 0"),
+                    "list only phase 0, or leave the list empty",
+                );
+            }
+        }
+        if !f.full_stress_phases.is_empty() && f.viscosity != ViscosityChoice::Laminar {
+            p.push(
+                "fluid.full_stress_phases",
+                format!(
+                    "the full viscous stress uses the material's mu, but viscosity is {:?}",
+                    f.viscosity
+                ),
+                "choose Laminar viscosity or leave full_stress_phases empty",
+            );
+        }
     }
 
     fn check_grains(&self, p: &mut Problems) {

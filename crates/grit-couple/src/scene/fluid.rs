@@ -24,6 +24,72 @@ pub struct FluidSpec {
     /// Tangential condition of the fluid at walls (Adami boundary particles).
     #[serde(default)]
     pub wall_slip: WallSlip,
+    /// Thin-wall occlusion (grit-sph `wall_occlusion.rs`): kernel pairs whose segment crosses a
+    /// wall thinner than the kernel support are dropped, so the fluid on the two sides of a thin
+    /// plate or bucket lip does not interact through it. Default true (free without thin walls).
+    #[serde(default = "default_true")]
+    pub thin_wall_occlusion: bool,
+    /// Particle shifting applied after each fluid step (default `Off`).
+    #[serde(default)]
+    pub shifting: ShiftingChoice,
+    /// Fluid phases (indices; the scene's fluid is phase 0) whose laminar viscosity is the full
+    /// compressible viscous stress mu (grad v + grad v^T - 2/3 div v I) (grit-sph
+    /// `viscous_stress.rs`) instead of the Morris et al. (1997) term. Needs `Laminar`
+    /// viscosity; default none.
+    #[serde(default)]
+    pub full_stress_phases: Vec<u8>,
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// Particle shifting choice (maps onto grit-sph's `ParticleShifting`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub enum ShiftingChoice {
+    /// No shifting (default; right for slow flows).
+    #[default]
+    Off,
+    /// Fickian shifting (Lind et al. 2012, J. Comput. Phys. 231:1499; coefficient of Sun et al.
+    /// 2017, Comput. Phys. Commun. 211:30): particles drift down the concentration gradient,
+    /// only tangentially at the free surface.
+    Fickian {
+        /// Coefficient A of D = A h U_max dt [-], in (0, 10]; Sun et al. use 4.
+        strength: f64,
+        /// Divergence of position below which a particle is at the free surface [-], in
+        /// (0, 3]; 2.75 is DualSPHysics' 3-D value.
+        surface_threshold: f64,
+        /// Largest shift per step in particle spacings [-], in (0, 0.5]; 0.1 is usual.
+        max_shift: f64,
+    },
+}
+
+impl ShiftingChoice {
+    /// Fickian shifting with the published constants: A = 4, threshold 2.75, cap 0.1 dx.
+    pub fn fickian() -> Self {
+        ShiftingChoice::Fickian {
+            strength: 4.0,
+            surface_threshold: 2.75,
+            max_shift: 0.1,
+        }
+    }
+
+    /// The grit-sph setting.
+    pub fn to_sph(self) -> grit_sph::ParticleShifting {
+        match self {
+            ShiftingChoice::Off => grit_sph::ParticleShifting::Off,
+            ShiftingChoice::Fickian {
+                strength,
+                surface_threshold,
+                max_shift,
+            } => grit_sph::ParticleShifting::Fickian {
+                strength,
+                surface_threshold,
+                max_shift,
+            },
+        }
+    }
 }
 
 /// Tangential condition of the fluid at walls.

@@ -21,7 +21,8 @@ pub use body::{BodySpec, MeshSpec, motion_max_speed, wear_needs};
 pub use coupling::{CouplingMode, CouplingSpec, RegimeChoice, WetRestitutionChoice};
 pub use emitter::{BlockContent, BlockSpec, EmitterSpec, JetSpec};
 pub use fluid::{
-    DiffusionChoice, EosChoice, FluidSpec, KernelChoice, SoundSpeed, ViscosityChoice, WallSlip,
+    DiffusionChoice, EosChoice, FluidSpec, KernelChoice, ShiftingChoice, SoundSpeed,
+    ViscosityChoice, WallSlip,
 };
 pub use grains::{ContactChoice, DiameterDistribution, GrainSpec};
 pub use material::Material;

@@ -193,6 +193,9 @@ impl World {
                     DiffusionChoice::None => DensityDiffusion::None,
                     DiffusionChoice::DeltaSph(delta) => DensityDiffusion::Fourtakas { delta },
                 };
+                settings.thin_wall_occlusion = f.thin_wall_occlusion;
+                settings.shifting = f.shifting.to_sph();
+                settings.full_stress_phases = f.full_stress_phases.clone();
                 if let crate::scene::TimeStepSpec::Adaptive { cfl } = scene.time_step {
                     settings.cfl = cfl;
                 }
