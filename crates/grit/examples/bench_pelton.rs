@@ -162,6 +162,8 @@ fn run_one(
     let mut particle_steps = 0.0;
     // Sightings [inside the steel (every 20 steps), behind the back wall (every step)].
     let mut through = [0u64; 2];
+    // Inside-the-steel sightings of [fluid, grains].
+    let mut inside_by_set = [0u64; 2];
     let mut error: Option<String> = None;
     let cpu0 = cpu_seconds();
     let t0 = Instant::now();
@@ -175,7 +177,11 @@ fn run_one(
                 w.fluid().map(|f| (&f.position, &f.velocity)),
                 w.grains().map(|g| (&g.position, &g.velocity)),
             ];
-            for (pos, vel) in sets.into_iter().flatten() {
+            for (set, (pos, vel)) in sets
+                .into_iter()
+                .enumerate()
+                .filter_map(|(k, x)| x.map(|x| (k, x)))
+            {
                 for (i, (p, v)) in pos.iter().zip(vel.iter()).enumerate() {
                     if !(p.is_finite() && v.is_finite()) && error.is_none() {
                         error = Some(format!("particle {i} not finite at t = {:.4e} s", s.time));
@@ -195,10 +201,12 @@ fn run_one(
                     }
                     // Inside the steel: the full containment test every 20 steps (a ray cast).
                     if s.step % 20 == 0 {
-                        through[0] += pos
+                        let n = pos
                             .iter()
                             .filter(|p| b.body.mesh.contains(b.body.to_body(**p)))
                             .count() as u64;
+                        through[0] += n;
+                        inside_by_set[set] += n;
                     }
                 }
             }
@@ -207,8 +215,8 @@ fn run_one(
     let wall_s = t0.elapsed().as_secs_f64();
     let cpu_s = cpu_seconds() - cpu0;
     println!(
-        "{label}: through-bucket sightings: {} inside the steel, {} behind the back wall",
-        through[0], through[1]
+        "{label}: through-bucket sightings: {} inside the steel ({} fluid, {} grains), {} behind the back wall",
+        through[0], inside_by_set[0], inside_by_set[1], through[1]
     );
     if let Some(e) = error {
         return Err(e);
