@@ -404,11 +404,18 @@ impl Scene {
         }
         p.non_negative("grains.contact.friction", friction, "friction coefficient");
         if self.fluid.is_some() {
-            if self.coupling.regime == crate::scene::RegimeChoice::Resolved {
+            if let Some(f) = &self.fluid
+                && self.coupling.regime == crate::scene::RegimeChoice::Resolved
+                && g.diameter.bounds().0 < f.spacing
+            {
                 p.push(
                     "coupling.regime",
-                    "resolved (penalty) fluid-grain coupling is not implemented",
-                    "use Auto or Unresolved (large grains get the widened coupling kernel)",
+                    format!(
+                        "resolved coupling of grains of diameter {} m smaller than the fluid spacing {} m: no fluid particle spans them",
+                        g.diameter.bounds().0,
+                        f.spacing
+                    ),
+                    "use Auto (resolved from 3 spacings per diameter) or Unresolved, or refine fluid.spacing",
                 );
             }
             p.non_negative(

@@ -180,7 +180,10 @@ fn unavailable_model_choices_are_flagged() {
     s.fluid.as_mut().unwrap().kernel = KernelChoice::CubicSpline;
     s.coupling.regime = RegimeChoice::Resolved;
     assert_flags(&s, "fluid.kernel");
+    // Resolved coupling exists, but not for grains (0.1-0.5 mm) below the spacing (1 mm).
     assert_flags(&s, "coupling.regime");
+    s.grains.as_mut().unwrap().diameter = DiameterDistribution::Constant(4.0e-3);
+    assert!(problem_paths(&s).iter().all(|p| p != "coupling.regime"));
     // The wet restitution is applied by the world loop (tests/wall_contacts.rs): accepted.
     s.coupling.wet_restitution = WetRestitutionChoice::Legendre2006;
     assert!(

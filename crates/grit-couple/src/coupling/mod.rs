@@ -6,5 +6,6 @@ pub mod drag;
 pub mod fluid_forces;
 pub mod interpolation;
 pub mod regime;
+pub mod resolved;
 pub mod settling;
 pub mod wet_restitution;

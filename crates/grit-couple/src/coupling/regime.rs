@@ -47,6 +47,16 @@ pub fn choose(d: f64, dx: f64, h: f64) -> Regime {
     }
 }
 
+/// Whether a grain of DIAMETER `d` [m] is coupled resolved under the scene's `choice`, in a fluid
+/// of spacing `dx` [m] and smoothing length `h` [m] (`Auto` applies [`choose`]).
+pub fn is_resolved(choice: crate::scene::RegimeChoice, d: f64, dx: f64, h: f64) -> bool {
+    match choice {
+        crate::scene::RegimeChoice::Resolved => true,
+        crate::scene::RegimeChoice::Unresolved => false,
+        crate::scene::RegimeChoice::Auto => choose(d, dx, h) == Regime::Resolved,
+    }
+}
+
 /// Coupling smoothing length [m] for a regime (the fluid's `h` unless widened).
 pub fn coupling_length(regime: Regime, h: f64) -> f64 {
     match regime {
@@ -73,5 +83,10 @@ mod tests {
             r => panic!("{r:?}"),
         }
         assert_eq!(coupling_length(choose(5e-4, dx, h), h), h);
+        use crate::scene::RegimeChoice as C;
+        assert!(is_resolved(C::Auto, 8e-3, dx, h));
+        assert!(!is_resolved(C::Auto, 2.9e-3, dx, h));
+        assert!(is_resolved(C::Resolved, 2.9e-3, dx, h));
+        assert!(!is_resolved(C::Unresolved, 8e-3, dx, h));
     }
 }

@@ -101,6 +101,52 @@ fn target_of(m: &Material) -> Option<TargetMaterial> {
     }
 }
 
+/// Removes the fluid particles a block fill put inside resolved grains (centre closer than the
+/// grain radius to the grain centre), so the fluid occupies the grain's volume exactly once;
+/// they are booked as removed in the fluid ledger, which therefore still balances.
+fn carve_resolved_grains(
+    scene: &Scene,
+    fluid: &mut FluidParticles,
+    grains: &GrainParticles,
+    ledger: &mut MassLedger,
+) {
+    let Some(f) = &scene.fluid else { return };
+    let (dx, h) = (f.spacing, f.smoothing_length());
+    let resolved: Vec<usize> = (0..grains.len())
+        .filter(|&i| {
+            crate::coupling::regime::is_resolved(
+                scene.coupling.regime,
+                2.0 * grains.radius[i],
+                dx,
+                h,
+            )
+        })
+        .collect();
+    if resolved.is_empty() || fluid.is_empty() {
+        return;
+    }
+    let keep: Vec<bool> = fluid
+        .position
+        .iter()
+        .map(|p| {
+            resolved
+                .iter()
+                .all(|&i| p.distance(grains.position[i]) >= grains.radius[i])
+        })
+        .collect();
+    let (count, quanta) = keep
+        .iter()
+        .zip(&fluid.mass)
+        .filter(|(k, _)| !**k)
+        .fold((0u64, 0i128), |(n, q), (_, m)| {
+            (n + 1, q + crate::emit::mass_ledger::quanta(*m))
+        });
+    if count > 0 {
+        fluid.retain(&keep);
+        ledger.remove_many(count, quanta);
+    }
+}
+
 impl World {
     /// Validates `scene` (paths relative to `base_dir`) and builds the fluid, grains, bodies,
     /// ledgers and emitters it declares, with the blocks filled at t = 0.
@@ -356,7 +402,9 @@ impl World {
             impacts: Vec::new(),
             wet_onsets: Default::default(),
             wet_rebounds: Vec::new(),
+            grain_fluid_force: Vec::new(),
         };
+        carve_resolved_grains(scene, &mut new_fluid, &new_grains, &mut world.fluid_ledger);
         world.absorb(new_fluid, new_grains)?;
         Ok(world)
     }

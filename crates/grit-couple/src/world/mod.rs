@@ -35,7 +35,8 @@ use crate::coupling::fluid_forces::{FluidSample, ForceModel, grain_response};
 use crate::coupling::interpolation::{
     FluidView, KernelNeighbour, gather_reactions, sample_fluid, spread_reaction,
 };
-use crate::coupling::regime::UNRESOLVED_MIN_H_OVER_D;
+use crate::coupling::regime::{UNRESOLVED_MIN_H_OVER_D, is_resolved};
+use crate::coupling::resolved::PenaltyContact;
 use crate::coupling::wet_restitution::{impact_stokes, legendre_2006};
 use crate::derived::DerivedNumbers;
 use crate::emit::jet::JetEmitter;
@@ -131,13 +132,15 @@ pub struct World {
     wet_onsets: BTreeMap<(u64, usize), WetOnset>,
     /// Rebounds the wet restitution acted on in the last step.
     wet_rebounds: Vec<WetRebound>,
+    /// Fluid force on every grain in the last step [N] (empty before the first step).
+    grain_fluid_force: Vec<DVec3>,
 }
 
 /// What the coupling pass hands to the rest of the step.
 struct CouplingOut {
     /// Fluid force on every grain [N] (added mass folded in), if grains and fluid exist.
     grain_force: Option<Vec<DVec3>>,
-    /// Reaction per fluid particle as an acceleration [m/s^2] (two-way only).
+    /// Reaction per fluid particle as an acceleration [m/s^2] (two-way, or resolved grains).
     fluid_extra: Option<Vec<DVec3>>,
     /// Grain-fluid kernel pairs.
     pairs: usize,
@@ -195,6 +198,28 @@ impl World {
     /// scaled (empty unless the scene asks for `Legendre2006`).
     pub fn last_wet_rebounds(&self) -> &[WetRebound] {
         &self.wet_rebounds
+    }
+
+    /// Fluid force on every grain in the last step [N], aligned with [`World::grains`] as they
+    /// were during that step: drag, pressure gradient and added mass for unresolved grains, the
+    /// summed penalty contact for resolved ones (gravity not included). Empty before the first
+    /// step and after a restore (it is an output of the step, not state).
+    pub fn last_grain_fluid_forces(&self) -> &[DVec3] {
+        &self.grain_fluid_force
+    }
+
+    /// Whether each grain is coupled resolved (penalty contact, [`crate::coupling::resolved`])
+    /// rather than unresolved; aligned with [`World::grains`]. All false without fluid.
+    pub fn resolved_grains(&self) -> Vec<bool> {
+        let (Some(f), Some(d)) = (&self.scene.fluid, &self.dem) else {
+            return vec![false; self.dem.as_ref().map_or(0, |d| d.grains.len())];
+        };
+        let (dx, h) = (f.spacing, f.smoothing_length());
+        d.grains
+            .radius
+            .iter()
+            .map(|r| is_resolved(self.scene.coupling.regime, 2.0 * r, dx, h))
+            .collect()
     }
 
     /// Fluid mass bookkeeping (emitted, removed).
@@ -288,6 +313,7 @@ impl World {
             wet,
         } = self.coupling_forces();
         stats.fluid_grain_interactions = pairs;
+        self.grain_fluid_force = grain_force.clone().unwrap_or_default();
         drop(span);
         // The grains' reaction adds to the fluid's acceleration: the adaptive step must also
         // respect grit-sph's force limit with it (dense two-way loading).
@@ -642,10 +668,17 @@ impl World {
             return None;
         }
         let h = s.solver.smoothing_length();
+        let resolved = self.resolved_grains();
         let d_max = self.dem.as_ref().map_or(0.0, |d| {
-            d.grains.radius.iter().fold(0.0f64, |a, r| a.max(2.0 * r))
+            d.grains
+                .radius
+                .iter()
+                .zip(&resolved)
+                .filter(|(_, res)| !**res)
+                .fold(0.0f64, |a, (r, _)| a.max(2.0 * r))
         });
-        // One coupling length for all grains: h, widened to 2 d_max when grains are large.
+        // One coupling length for all unresolved grains: h, widened to 2 d_max when they are
+        // large (resolved grains use the penalty contact instead).
         let hc = h.max(UNRESOLVED_MIN_H_OVER_D * d_max);
         let support = WendlandC2.support_radius(hc);
         let grid = CellGrid::build(
@@ -686,11 +719,20 @@ impl World {
         };
         let g = self.scene.gravity;
         let two_way = self.scene.coupling.mode == CouplingMode::TwoWay;
+        let resolved = self.resolved_grains();
+        let any_resolved = resolved.iter().any(|r| *r);
+        let penalty = match (&self.scene.fluid, self.derived.sound_speed) {
+            (Some(f), Some(c)) => PenaltyContact::for_fluid(f.spacing, c),
+            _ => PenaltyContact::for_fluid(f64::NAN, f64::NAN),
+        };
         #[allow(clippy::type_complexity)]
         let per_grain: Vec<(DVec3, Vec<(usize, usize, DVec3)>, usize, bool)> = (0..d.grains.len())
             .into_par_iter()
             .with_min_len(64)
             .map(|i| {
+                if resolved[i] {
+                    return resolved_contact(&ck, &penalty, &d.grains, i);
+                }
                 let (nb, sample) = ck.sample(d.grains.position[i]);
                 let Some(sample) = sample else {
                     return (DVec3::ZERO, Vec::new(), nb.len(), false);
@@ -723,7 +765,8 @@ impl World {
         let pairs = per_grain.iter().map(|p| p.2).sum();
         let forces = per_grain.iter().map(|p| p.0).collect();
         let wet = per_grain.iter().map(|p| p.3).collect();
-        let extra = if two_way {
+        // Resolved grains always push the fluid (they are walls to it, also in one-way mode).
+        let extra = if two_way || any_resolved {
             let mut records: Vec<_> = per_grain.into_iter().flat_map(|p| p.1).collect();
             let f = gather_reactions(&mut records, s.fluid.len());
             Some(f.iter().zip(&s.fluid.mass).map(|(f, m)| *f / *m).collect())
@@ -771,6 +814,36 @@ impl World {
         self.scene.end_time = end;
         r
     }
+}
+
+/// Penalty contact of resolved grain `i` with the fluid (Potapov et al. 2001,
+/// [`crate::coupling::resolved`]): the force on the grain [N] (minus the sum of the forces on
+/// the fluid particles, summed in the grid's fixed order), the force record on every fluid
+/// particle in range, the number of those particles and whether there is any. One simulated
+/// grain is one real grain here (a parcel weight does not scale a surface contact).
+#[allow(clippy::type_complexity)]
+fn resolved_contact(
+    ck: &CouplingKernel<'_>,
+    penalty: &PenaltyContact,
+    grains: &Grains,
+    i: usize,
+) -> (DVec3, Vec<(usize, usize, DVec3)>, usize, bool) {
+    let f = ck.fluid;
+    let (centre, radius, vg) = (grains.position[i], grains.radius[i], grains.velocity[i]);
+    let mut records = Vec::new();
+    let mut on_grain = DVec3::ZERO;
+    let mut n = 0;
+    ck.grid
+        .for_each_within(&f.position, centre, penalty.reach(radius), |j, _, _| {
+            n += 1;
+            let a = penalty.acceleration(f.position[j], f.velocity[j], centre, radius, vg);
+            if a != DVec3::ZERO {
+                let force = a * f.mass[j];
+                on_grain -= force;
+                records.push((j, i, force));
+            }
+        });
+    (on_grain, records, n, n > 0)
 }
 
 /// The fluid's neighbour grid and arrays for kernel interpolation at grains.
