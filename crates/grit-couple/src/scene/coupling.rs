@@ -53,7 +53,8 @@ impl Default for CouplingSpec {
 /// Direction of the momentum exchange.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum CouplingMode {
-    /// The fluid moves the grains; the grains do not act on the fluid (dilute loading).
+    /// The fluid moves the grains; the grains do not act on the fluid (dilute loading). Applies
+    /// to unresolved grains only: a resolved grain is a wall to the fluid and always pushes it.
     OneWay,
     /// Equal and opposite forces: the fluid receives the grains' reaction spread by a kernel.
     #[default]
@@ -66,7 +67,11 @@ pub enum RegimeChoice {
     /// Chosen from the grain-diameter-to-spacing ratio (see `coupling::regime`).
     #[default]
     Auto,
-    /// Grains spanned by several fluid particles: penalty contact (Potapov et al. 2001).
+    /// Every grain resolved: penalty contact between the fluid particles and the grain surface
+    /// (Potapov et al. 2001, `coupling::resolved`), equal and opposite; fluid filled inside a
+    /// grain at t = 0 is removed (booked as removed). Needs grains of at least one spacing
+    /// (`Auto` resolves from 3 spacings per diameter). A parcel weight does not scale the
+    /// contact: one simulated grain is one grain to the fluid.
     Resolved,
     /// Grains much smaller than h: drag, pressure gradient, added mass.
     Unresolved,
