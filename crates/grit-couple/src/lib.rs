@@ -5,7 +5,8 @@
 //! - [`emit`]: jet nozzles, block fills, domain sinks and exact mass bookkeeping, with
 //!   counter-based random numbers ([`rng`]) so a restart continues the same sequence;
 //! - [`coupling`]: drag laws, pressure gradient / buoyancy, added mass, wet restitution, kernel
-//!   interpolation / reaction spreading and the resolved/unresolved rule;
+//!   interpolation / reaction spreading, the resolved/unresolved rule and the resolved
+//!   penalty contact (Potapov et al. 2001) for grains spanning several fluid spacings;
 //! - [`world`]: [`world::World::from_scene`] builds the fluid (grit-sph), grains (grit-dem),
 //!   bodies (grit-mesh) and wear ledgers (grit-wear) a scene declares, and
 //!   [`world::World::step`] advances them together (coupling -> fluid -> grains -> impacts,

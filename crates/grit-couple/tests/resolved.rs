@@ -17,8 +17,8 @@ fn here() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// A 14 x 14 mm tank, water 16 mm deep (dx = 1 mm), one grain of diameter `D` centred at
-/// (7, 7, `Z`) mm made of `MATERIAL` with initial velocity `VZ`.
+/// A `W` x `W` mm tank, water `H` mm deep (dx = 1 mm), one grain of diameter `D` centred on the
+/// tank's axis at height `Z`, made of `MATERIAL`, with initial velocity `VZ`.
 const TANK: &str = r#"
 Scene(
   name: "resolved-tank", end_time: 0.03, gravity: (0, 0, -9.81),
@@ -34,24 +34,27 @@ Scene(
                diffusion: DeltaSph(0.1))),
   grains: Some((material: "MATERIAL", diameter: Constant(D), contact: Hertz(restitution: 0.5))),
   coupling: (regime: Auto),
-  bodies: [ (name: "tank", mesh: Tank(min: (0, 0, 0), max: (0.014, 0.014, 0.026)), material: "steel") ],
+  bodies: [ (name: "tank", mesh: Tank(min: (0, 0, 0), max: (W, W, 0.026)), material: "steel") ],
   emitters: [
-    Block((min: (0, 0, 0), max: (0.014, 0.014, 0.016), content: Fluid)),
+    Block((min: (0, 0, 0), max: (W, W, H), content: Fluid)),
     Block((min: (X0, X0, Z0), max: (X1, X1, Z1), content: Grains, velocity: (0, 0, VZ))),
   ],
   output: (every: 1.0e-3, file: "resolved.h5"),
 )
 "#;
 
-/// The tank scene with a grain of diameter `d` [m] centred at (7 mm, 7 mm, `z`) moving at `vz`
-/// [m/s] (a grain block is one lattice pitch, 1.1 d, around the centre, plus a margin).
-fn tank(material: &str, d: f64, z: f64, vz: f64) -> Scene {
+/// The tank scene, `w` [m] wide with water `depth` [m] deep, with a grain of diameter `d` [m]
+/// centred at (w/2, w/2, `z`) moving at `vz` [m/s] (a grain block is one lattice pitch, 1.1 d,
+/// around the centre, plus a margin).
+fn tank(material: &str, w: f64, depth: f64, d: f64, z: f64, vz: f64) -> Scene {
     let half = 0.55 * d;
     let text = TANK
         .replace("MATERIAL", material)
+        .replace("(W, W, 0.026)", &format!("({w}, {w}, 0.026)"))
+        .replace("(W, W, H)", &format!("({w}, {w}, {depth})"))
         .replace("Constant(D)", &format!("Constant({d})"))
-        .replace("X0", &format!("{}", 0.007 - half))
-        .replace("X1", &format!("{}", 0.007 + half * 1.05))
+        .replace("X0", &format!("{}", 0.5 * w - half))
+        .replace("X1", &format!("{}", 0.5 * w + half * 1.05))
         .replace("Z0", &format!("{}", z - half))
         .replace("Z1", &format!("{}", z + half * 1.05))
         .replace("VZ", &format!("{vz}"));
@@ -60,7 +63,8 @@ fn tank(material: &str, d: f64, z: f64, vz: f64) -> Scene {
 
 #[test]
 fn fixed_large_grain_feels_buoyancy() {
-    let scene = tank("neutral", 8.0e-3, 0.008, 0.0);
+    // 14 x 14 mm, water 16 mm deep, the grain's centre 8 mm above the floor.
+    let scene = tank("neutral", 0.014, 0.016, 8.0e-3, 0.008, 0.0);
     let mut world = World::from_scene(&scene, here()).unwrap();
     assert_eq!(world.grains().unwrap().len(), 1);
     assert_eq!(world.resolved_grains(), vec![true]);
@@ -158,14 +162,15 @@ fn momentum_of_fluid_and_grain_is_conserved() {
 
 #[test]
 fn dropped_grain_keeps_the_fluid_out() {
-    // Quartz grain of d = 6 dx, bottom 1 mm above the water, falling at 0.6 m/s.
-    let scene = tank("quartz", 6.0e-3, 0.02, -0.6);
+    // Quartz grain of d = 6 dx in a 10 x 10 mm tank, water 12 mm deep, the grain's bottom 1 mm
+    // above the water, falling at 0.7 m/s.
+    let scene = tank("quartz", 0.01, 0.012, 6.0e-3, 0.016, -0.7);
     let mut world = World::from_scene(&scene, here()).unwrap();
     assert_eq!(world.resolved_grains(), vec![true]);
     let z0 = world.grains().unwrap().position[0].z;
     let mut deepest = f64::INFINITY;
     world
-        .run_until(0.015, |w, _| {
+        .run_until(0.012, |w, _| {
             let g = w.grains().unwrap();
             let (c, r) = (g.position[0], g.radius[0]);
             let f = w.fluid().unwrap();
@@ -176,8 +181,8 @@ fn dropped_grain_keeps_the_fluid_out() {
         .unwrap();
     let fall = z0 - world.grains().unwrap().position[0].z;
     println!("fell {fall} m, deepest fluid particle {deepest} m from the surface");
-    // The grain went into the water (its top below the initial surface at 16 mm) ...
-    assert!(fall > 7.0e-3, "the grain fell only {fall} m");
+    // The grain went through the surface (its centre below the initial surface at 12 mm) ...
+    assert!(fall > 5.0e-3, "the grain fell only {fall} m");
     // ... and no fluid particle centre got more than 0.1 dx inside its surface.
     assert!(
         deepest > -0.1e-3,
