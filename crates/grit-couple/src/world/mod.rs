@@ -545,10 +545,16 @@ impl World {
             if let Some(s) = &mut self.sph
                 && let Some(w) = s.walls.get_mut(k)
             {
+                // set_rigid_motion takes the velocity of the body-frame origin; Body::velocity
+                // is that of the body's centre (mass centre or box centre).
+                let origin_velocity = b.body.velocity
+                    - b.body
+                        .angular_velocity
+                        .cross(b.body.centre_world() - b.body.pose.position);
                 w.set_rigid_motion(
                     b.body.pose.rotation,
                     b.body.pose.position,
-                    b.body.velocity,
+                    origin_velocity,
                     b.body.angular_velocity,
                 );
             }
@@ -649,7 +655,7 @@ impl World {
     }
 
     /// The fluid interpolated at `points` [m] with the coupling kernel (Wendland C2 of smoothing
-    /// length `max(h, 2 d_max)`), Shepard-normalised; `None` where the kernel sum is below
+    /// length `max(h, 2 d_max)`, d_max the largest unresolved grain diameter), Shepard-normalised; `None` where the kernel sum is below
     /// [`MIN_FLUID_FRACTION`] (no fluid there) or the scene has no fluid.
     pub fn fluid_at(&self, points: &[DVec3]) -> Vec<Option<FluidSample>> {
         match self.coupling_kernel() {
