@@ -9,6 +9,7 @@ use crate::output::{
     MeshFields, MeshGeometry, NamedScalars, NamedVectors, OutputFrame, PointSet, RunHeader,
     SeriesColumn, SeriesRow,
 };
+use crate::report::SeriesPoint;
 
 /// The header of a run file for `world` (scene text stored verbatim).
 pub fn header(world: &World, scene_text: &str) -> RunHeader {
@@ -80,6 +81,33 @@ pub fn series_row(world: &World, s: &StepStats) -> SeriesRow {
         dt: s.dt,
         values,
     }
+}
+
+/// Values of a [`series_row`] before the body forces (the columns of [`series_columns`] up to
+/// `wall_seconds`).
+const COUNT_COLUMNS: usize = 8;
+
+/// What a report recorder saw in the step of `row` (a row written by [`series_row`], e.g. read
+/// back from a file): the series point and the fluid force on body `body` [N]. `None` when the
+/// row is too short for that body.
+pub fn recorded_step(row: &SeriesRow, body: usize) -> Option<(SeriesPoint, DVec3)> {
+    let v = &row.values;
+    let f = COUNT_COLUMNS + 3 * body;
+    if v.len() < f + 3 {
+        return None;
+    }
+    // Counts are stored as f64, exact below 2^53.
+    let point = SeriesPoint {
+        time: row.time,
+        dt: row.dt,
+        fluid_count: v[0] as u64,
+        grain_count: v[1] as u64,
+        fluid_interactions: v[2] as u64,
+        fluid_grain_interactions: v[3] as u64,
+        grain_contacts: v[4] as u64,
+        grain_wall_contacts: v[5] as u64,
+    };
+    Some((point, DVec3::new(v[f], v[f + 1], v[f + 2])))
 }
 
 /// Per-triangle fields of a body: `wear/<model>` volume [m^3], `depth/<model>` [m], `impacts`,

@@ -1,7 +1,8 @@
 //! `grit resume`: a run to T/2 resumed to T gives the file of the straight run to T, dataset for
 //! dataset and bit for bit (the checkpoint holds the whole state; the reference is the straight
 //! run, restart = continuation); a changed scene, another grit version and a finished run are
-//! refused with what to do; SIGINT stops a run with a snapshot and a checkpoint that `grit info`
+//! refused with what to do; the end-of-run report of the resumed run equals the straight run's
+//! (it covers the whole run, not the resumed part); SIGINT stops a run with a snapshot and a checkpoint that `grit info`
 //! lists and `grit resume` continues.
 
 use std::path::{Path, PathBuf};
@@ -103,6 +104,22 @@ fn contents(path: &Path) -> Vec<(String, Vec<u8>)> {
     out
 }
 
+/// The report files `<stem>_<suffix>` next to a run file, with the case name `stem` replaced
+/// by `run`, sorted by suffix.
+fn report_files(dir: &Path, stem: &str) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            let suffix = name.strip_prefix(&format!("{stem}_"))?.to_string();
+            let text = std::fs::read_to_string(dir.join(&name)).unwrap();
+            Some((suffix, text.replace(stem, "run")))
+        })
+        .collect();
+    out.sort();
+    out
+}
+
 fn set_text_attr(location: &hdf5::Location, name: &str, text: &str) {
     location.delete_attr(name).unwrap();
     let v: VarLenUnicode = text.parse().unwrap();
@@ -134,8 +151,39 @@ fn run_to_half_then_resume_equals_the_straight_run_bit_for_bit() {
     let info = ok(grit().arg("info").arg(&split));
     assert!(info.contains("checkpoints: 2 complete"), "{info}");
     assert!(info.contains("t = 2.000000e-3 s"), "{info}");
+    let half_report = report_files(&d, "split");
     let text = ok(grit().arg("resume").arg(&split).arg("--quiet"));
     assert!(text.contains("particle-steps/s"), "{text}");
+    // The end-of-run report (markdown, tables, maps, series and histogram plots) of the resumed
+    // run covers the whole run: it equals the straight run's, up to the case name, and differs
+    // from the report the first half wrote.
+    let whole = report_files(&d, "straight");
+    let resumed = report_files(&d, "split");
+    assert_eq!(
+        whole.len(),
+        6,
+        "report files: {:?}",
+        whole.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    for ((name, x), (_, y)) in whole.iter().zip(&resumed) {
+        assert!(
+            x == y,
+            "report {name} of the resumed run differs from the straight run's:\n{x}\n---\n{y}"
+        );
+    }
+    let md = |files: &[(String, String)]| {
+        files
+            .iter()
+            .find(|f| f.0 == "summary.md")
+            .map(|f| f.1.clone())
+            .unwrap()
+    };
+    assert!(md(&whole).contains("Wear report: run"), "{}", md(&whole));
+    assert_ne!(
+        md(&half_report),
+        md(&whole),
+        "the half run's report equals the whole run's"
+    );
     let a = contents(&straight);
     let b = contents(&split);
     let names = |v: &[(String, Vec<u8>)]| v.iter().map(|x| x.0.clone()).collect::<Vec<_>>();

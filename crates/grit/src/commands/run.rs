@@ -21,7 +21,7 @@ use super::CliError;
 use crate::cli::{ResumeArgs, RunArgs};
 use crate::frame;
 use crate::output::{FileSummary, OutputError, RunFile, checkpoint};
-use crate::report::{self, CaseRecorder};
+use crate::report::{self, CaseRecorder, RecorderState};
 use crate::scene_file;
 
 /// Wear of one body under one model.
@@ -243,6 +243,7 @@ fn resume_loaded(
     let world = World::restore(&loaded.scene, &loaded.base_dir, &cp)
         .map_err(|e| CliError::Resume(format!("cannot resume {}: {e}", path.display())))?;
     file.align_records(&frame::frame(&world))?;
+    let recorders = resumed_recorders(&file, &world, at, loaded.scene.end_time)?;
     tracing::info!(
         time = at.time,
         steps = at.steps,
@@ -253,12 +254,76 @@ fn resume_loaded(
         loaded,
         world,
         file,
+        recorders,
         at.next_output,
         at.time,
         path,
         progress,
         stop,
     )
+}
+
+/// The report recorders of a resumed run, ending at `end_time` [s]: the grains that hit and the
+/// real grains emitted from the checkpoint `at`, the series and force integral replayed from
+/// the file's `/series` rows before it, so the end-of-run report covers the whole run.
+fn resumed_recorders(
+    file: &RunFile,
+    world: &World,
+    at: &checkpoint::CheckpointInfo,
+    end_time: f64,
+) -> Result<Vec<CaseRecorder>, CliError> {
+    let rows = file.read_series()?;
+    let stored = file.read_recorders(at.snapshot)?;
+    if stored.is_none() {
+        tracing::warn!(
+            "the checkpoint of snapshot {} holds no report recorders (written by an older grit): \
+             the end-of-run report counts only the grains that hit after it",
+            at.snapshot
+        );
+    }
+    let stored = stored.unwrap_or_default();
+    let mut recorders = Vec::new();
+    for body in recorded_bodies(world) {
+        let state = stored
+            .iter()
+            .find(|r| r.body == body)
+            .cloned()
+            .unwrap_or(RecorderState {
+                body,
+                ..RecorderState::default()
+            });
+        let history = rows
+            .iter()
+            .enumerate()
+            .map(|(i, row)| {
+                frame::recorded_step(row, body).ok_or_else(|| {
+                    CliError::Resume(format!(
+                        "series row {i} has {} values, too few for body {body}: the file is \
+                         damaged; start the run again with `grit run`",
+                        row.values.len()
+                    ))
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        recorders.push(CaseRecorder::resumed(&state, end_time, history).map_err(CliError::Report)?);
+    }
+    Ok(recorders)
+}
+
+/// Indices of the bodies that carry wear models (one report recorder each).
+fn recorded_bodies(world: &World) -> Vec<usize> {
+    world
+        .bodies()
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.ledger.is_some())
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// The recorders' states for a checkpoint.
+fn states(recorders: &[CaseRecorder]) -> Vec<RecorderState> {
+    recorders.iter().map(CaseRecorder::state).collect()
 }
 
 /// A new run, inside the thread pool.
@@ -273,17 +338,29 @@ fn run_loaded(
     let dir = std::fs::canonicalize(&loaded.base_dir).unwrap_or_else(|_| loaded.base_dir.clone());
     file.write_root_text("scene_dir", &dir.to_string_lossy())?;
     file.write_snapshot(&frame::frame(&world))?;
-    file.write_checkpoint(&world.checkpoint(), 1, CHECKPOINTS_KEPT)?;
-    drive(loaded, world, file, 1, 0.0, out, progress, stop)
+    // One report recorder per body that carries wear models.
+    let recorders: Vec<CaseRecorder> = recorded_bodies(&world)
+        .into_iter()
+        .map(|i| CaseRecorder::new(i, loaded.scene.end_time))
+        .collect();
+    file.write_checkpoint(
+        &world.checkpoint(),
+        &states(&recorders),
+        1,
+        CHECKPOINTS_KEPT,
+    )?;
+    drive(loaded, world, file, recorders, 1, 0.0, out, progress, stop)
 }
 
 /// The time loop from output counter `k` (the next regular snapshot is at `k * every`), with
-/// the last checkpoint at `last_checkpoint` [s].
+/// the last checkpoint at `last_checkpoint` [s] and the report `recorders` (one per body with
+/// wear models; stored with every checkpoint).
 #[allow(clippy::too_many_arguments)]
 fn drive(
     loaded: &scene_file::LoadedScene,
     mut world: World,
     mut file: RunFile,
+    mut recorders: Vec<CaseRecorder>,
     mut k: u64,
     mut last_checkpoint: f64,
     out: &Path,
@@ -306,14 +383,6 @@ fn drive(
     let start = Instant::now();
     let mut particle_steps = 0.0;
     let mut interrupted = false;
-    // One report recorder per body that carries wear models.
-    let mut recorders: Vec<CaseRecorder> = world
-        .bodies()
-        .iter()
-        .enumerate()
-        .filter(|(_, b)| b.ledger.is_some())
-        .map(|(i, _)| CaseRecorder::new(i, end))
-        .collect();
     while world.time() < end * (1.0 - 1e-12) && !interrupted {
         let target = (k as f64 * every).min(end);
         while let Some(s) = world.step_to(target)? {
@@ -343,7 +412,12 @@ fn drive(
             _ => true,
         };
         if due || at_end || interrupted {
-            file.write_checkpoint(&world.checkpoint(), k, CHECKPOINTS_KEPT)?;
+            file.write_checkpoint(
+                &world.checkpoint(),
+                &states(&recorders),
+                k,
+                CHECKPOINTS_KEPT,
+            )?;
             last_checkpoint = t;
         }
     }

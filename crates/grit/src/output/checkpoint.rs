@@ -4,6 +4,9 @@
 //! as attributes the checkpoint format, grit version, normalised scene text, time [s], step count,
 //! the snapshot index, the next output counter, the wear ledgers (RON: Rust writes f64 with the
 //! shortest text that parses back to the same bits) and, written last, `complete = 1`.
+//! Below `/checkpoint/<k>/report/<b>/` sits the report recorder of body index `b`
+//! ([`RecorderState`]: `hit_grain` u64 and `hit_weight` f64 datasets, attribute `emitted_real`),
+//! so the report of a resumed run covers the whole run; it is not part of the world's columns.
 //! The file is flushed after each checkpoint; a checkpoint without `complete` (the process was
 //! killed while writing it) is ignored by [`list`] users and by `grit resume`.
 
@@ -15,9 +18,12 @@ use hdf5::types::{FloatSize, IntSize, TypeDescriptor, VarLenUnicode};
 
 use super::OutputError;
 use super::writer::{h5, parent_group, write_array, write_f64_attr, write_text_attr};
+use crate::report::RecorderState;
 
 /// Group of the checkpoints.
 pub const CHECKPOINT_GROUP: &str = "checkpoint";
+/// Subgroup of a checkpoint holding the report recorders' states.
+pub const REPORT_GROUP: &str = "report";
 
 /// A checkpoint's place in the run, as listed by [`list`].
 #[derive(Clone, Debug, PartialEq)]
@@ -66,14 +72,16 @@ fn read_text_attr(
     Ok(v.as_str().to_string())
 }
 
-/// Writes `cp` as `/checkpoint/<snapshot>/` and flushes; then removes the oldest complete
-/// checkpoints so that at most `keep` remain (`keep` >= 1).
+/// Writes `cp` and the report recorders' states `recorders` as `/checkpoint/<snapshot>/` and
+/// flushes; then removes the oldest complete checkpoints so that at most `keep` remain
+/// (`keep` >= 1).
 pub fn write(
     file: &hdf5::File,
     path: &Path,
     snapshot: usize,
     next_output: u64,
     cp: &WorldCheckpoint,
+    recorders: &[RecorderState],
     keep: usize,
 ) -> Result<(), OutputError> {
     let root = if file.link_exists(CHECKPOINT_GROUP) {
@@ -94,6 +102,7 @@ pub fn write(
             ColumnData::U64(v) => write_array(&parent, last, v, v.len(), 1, None, path)?,
         }
     }
+    write_recorders(&g, recorders, path)?;
     let time = cp.time().unwrap_or(f64::NAN);
     let steps = cp.steps().unwrap_or(0);
     u64_attr(&g, "format", cp.format, path)?;
@@ -164,6 +173,76 @@ pub fn list(file: &hdf5::File, path: &Path) -> Result<Vec<CheckpointInfo>, Outpu
     Ok(out)
 }
 
+/// Writes the recorders' states below `g/report/<body>/`.
+fn write_recorders(
+    g: &hdf5::Group,
+    recorders: &[RecorderState],
+    path: &Path,
+) -> Result<(), OutputError> {
+    let report = g
+        .create_group(REPORT_GROUP)
+        .map_err(h5(path, REPORT_GROUP))?;
+    for r in recorders {
+        let name = r.body.to_string();
+        let b = report.create_group(&name).map_err(h5(path, &name))?;
+        let n = r.hit_grains.len();
+        if r.hit_weights.len() != n {
+            return Err(OutputError::Length {
+                field: format!("{REPORT_GROUP}/{name}/hit_weight"),
+                expected: n,
+                got: r.hit_weights.len(),
+            });
+        }
+        write_array(&b, "hit_grain", &r.hit_grains, n, 1, None, path)?;
+        write_array(&b, "hit_weight", &r.hit_weights, n, 1, Some("1"), path)?;
+        write_f64_attr(&b, "emitted_real", r.emitted_real, path)?;
+    }
+    Ok(())
+}
+
+/// The report recorders' states stored with `/checkpoint/<snapshot>/`, by body index; `None`
+/// when the checkpoint has no report group (written by a grit before recorders were stored).
+pub fn read_recorders(
+    file: &hdf5::File,
+    path: &Path,
+    snapshot: usize,
+) -> Result<Option<Vec<RecorderState>>, OutputError> {
+    let name = format!("{CHECKPOINT_GROUP}/{snapshot}/{REPORT_GROUP}");
+    if !file.link_exists(&name) {
+        return Ok(None);
+    }
+    let g = file.group(&name).map_err(h5(path, &name))?;
+    let mut out = Vec::new();
+    for b in g.member_names().map_err(h5(path, &name))? {
+        let field = format!("{name}/{b}");
+        let body = b.parse::<usize>().map_err(|_| OutputError::Invalid {
+            field: field.clone(),
+            message: "report groups are named by body index: the file is not from grit".into(),
+        })?;
+        let bg = g.group(&b).map_err(h5(path, &field))?;
+        let hit_grains = bg
+            .dataset("hit_grain")
+            .and_then(|d| d.read_raw::<u64>())
+            .map_err(h5(path, &format!("{field}/hit_grain")))?;
+        let hit_weights = bg
+            .dataset("hit_weight")
+            .and_then(|d| d.read_raw::<f64>())
+            .map_err(h5(path, &format!("{field}/hit_weight")))?;
+        let emitted_real = bg
+            .attr("emitted_real")
+            .and_then(|a| a.read_scalar::<f64>())
+            .map_err(h5(path, &format!("{field}/emitted_real")))?;
+        out.push(RecorderState {
+            body,
+            hit_grains,
+            hit_weights,
+            emitted_real,
+        });
+    }
+    out.sort_by_key(|r| r.body);
+    Ok(Some(out))
+}
+
 /// Every dataset below `g` as a column named by its path relative to the checkpoint group.
 fn read_columns(
     g: &hdf5::Group,
@@ -218,6 +297,8 @@ pub fn read(
     let g = file.group(&name).map_err(h5(path, &name))?;
     let mut columns = Vec::new();
     read_columns(&g, "", path, &mut columns)?;
+    // The report recorders are the runner's, not the world's.
+    columns.retain(|c| !c.name.starts_with(&format!("{REPORT_GROUP}/")));
     let wear_text = read_text_attr(&g, "wear", path)?;
     let wear = ron::from_str(&wear_text).map_err(|e| OutputError::Invalid {
         field: format!("{name}/wear"),

@@ -8,6 +8,8 @@ use hdf5::types::VarLenUnicode;
 
 use grit_couple::world::WorldCheckpoint;
 
+use crate::report::RecorderState;
+
 use super::checkpoint::{self, CheckpointInfo};
 use super::xdmf::{self, GridRecord, MeshRecord, SnapshotRecord};
 use super::{
@@ -519,12 +521,14 @@ impl RunFile {
         })
     }
 
-    /// Writes `checkpoint` as `/checkpoint/<k>/` for the last snapshot k written (see
-    /// [`super::checkpoint`]), with `next_output` the output counter of the next regular
-    /// snapshot, keeping the newest `keep` checkpoints; flushes.
+    /// Writes `checkpoint` and the report recorders' states `recorders` as `/checkpoint/<k>/`
+    /// for the last snapshot k written (see [`super::checkpoint`]), with `next_output` the
+    /// output counter of the next regular snapshot, keeping the newest `keep` checkpoints;
+    /// flushes.
     pub fn write_checkpoint(
         &mut self,
         checkpoint: &WorldCheckpoint,
+        recorders: &[RecorderState],
         next_output: u64,
         keep: usize,
     ) -> Result<(), OutputError> {
@@ -536,8 +540,55 @@ impl RunFile {
             snapshot,
             next_output,
             checkpoint,
+            recorders,
             keep,
         )
+    }
+
+    /// The series rows in the file (those written; queued rows not yet), in the layout of the
+    /// header's columns. After [`RunFile::resume`] these are the steps before the checkpoint.
+    pub fn read_series(&self) -> Result<Vec<SeriesRow>, OutputError> {
+        let path = &self.path;
+        let series = self.file.group("series").map_err(h5(path, "series"))?;
+        let read = |name: &str| -> Result<Vec<f64>, OutputError> {
+            let mut v = series
+                .dataset(name)
+                .and_then(|d| d.read_raw::<f64>())
+                .map_err(h5(path, &format!("series/{name}")))?;
+            if v.len() < self.series_rows {
+                return Err(OutputError::Length {
+                    field: format!("series/{name}"),
+                    expected: self.series_rows,
+                    got: v.len(),
+                });
+            }
+            v.truncate(self.series_rows);
+            Ok(v)
+        };
+        let time = read("time")?;
+        let dt = read("dt")?;
+        let columns = self
+            .header
+            .series
+            .iter()
+            .map(|c| read(&c.name))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((0..self.series_rows)
+            .map(|i| SeriesRow {
+                time: time[i],
+                dt: dt[i],
+                values: columns.iter().map(|c| c[i]).collect(),
+            })
+            .collect())
+    }
+
+    /// The report recorders' states stored with checkpoint `snapshot` (see
+    /// [`super::checkpoint::read_recorders`]; `None` for a checkpoint without them).
+    pub fn read_recorders(
+        &self,
+        snapshot: usize,
+    ) -> Result<Option<Vec<RecorderState>>, OutputError> {
+        checkpoint::read_recorders(&self.file, &self.path, snapshot)
     }
 
     /// Writes a text attribute on the file's root (e.g. `scene_dir`).

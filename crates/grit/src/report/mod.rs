@@ -74,7 +74,7 @@ pub use error::ReportError;
 pub use fields::{MapFields, default_smoothing_length, map_fields};
 pub use input::{CaseData, MeshData, ModelWear, SeriesPoint};
 pub use patterns::{PairCorrelation, angle_correlations, model_correlations};
-pub use recorder::CaseRecorder;
+pub use recorder::{CaseRecorder, RecorderState};
 pub use summary::{CaseSummary, ModelRow, summarise};
 
 /// What [`report_case`] computed and wrote.

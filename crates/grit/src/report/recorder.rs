@@ -5,6 +5,11 @@
 //! It records the per-step series, the fluid force on the worn body averaged over the second
 //! half of the run (the jet needs the first part to reach the bucket and fill it), and which
 //! grains hit the body (by grain id, weighted by their parcel weight).
+//!
+//! A resumed run (`grit resume`) rebuilds its recorders with [`CaseRecorder::resumed`]: the
+//! series and the force integral are replayed from the file's `/series` rows (the same sums in
+//! the same order, so bit for bit), the grains that hit and the real grains emitted come from
+//! the checkpoint ([`RecorderState`]); the report of the resumed run then covers the whole run.
 
 use std::collections::BTreeMap;
 
@@ -18,6 +23,21 @@ use super::{CaseData, MeshData, ModelWear, ReportError, SeriesPoint, default_smo
 pub const IMPACTS_PER_DISC: f64 = 25.0;
 /// Relative uncertainty above which the maps hatch a triangle [-].
 pub const MAX_RELATIVE_UNCERTAINTY: f64 = 0.3;
+
+/// What a [`CaseRecorder`] knows that the file's `/series` does not: stored with every
+/// checkpoint (`/checkpoint/<k>/report/<body index>/`) so a resumed run's report covers the
+/// whole run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RecorderState {
+    /// Index of the recorded body in `World::bodies()`.
+    pub body: usize,
+    /// Ids of the grains that hit the body, increasing.
+    pub hit_grains: Vec<u64>,
+    /// Parcel weight of each grain of `hit_grains` (real grains per simulated grain) [-].
+    pub hit_weights: Vec<f64>,
+    /// Real grains emitted so far (sum of the parcel weights) [-].
+    pub emitted_real: f64,
+}
 
 /// Accumulates what a report needs while a world steps.
 #[derive(Clone, Debug)]
@@ -47,6 +67,48 @@ impl CaseRecorder {
         }
     }
 
+    /// A recorder for a run resumed from a checkpoint, ending at `end_time` [s]: `state` as
+    /// stored with the checkpoint, `history` the steps before it in order (the series point of
+    /// each step and the fluid force on the body [N] in it, from the file's `/series`), replayed
+    /// exactly as [`CaseRecorder::observe`] recorded them. The force average then covers the
+    /// second half of the WHOLE run to `end_time`, also when the end time was extended.
+    /// Fails when the state's grain and weight lists differ in length.
+    pub fn resumed(
+        state: &RecorderState,
+        end_time: f64,
+        history: impl IntoIterator<Item = (SeriesPoint, DVec3)>,
+    ) -> Result<Self, ReportError> {
+        if state.hit_grains.len() != state.hit_weights.len() {
+            return Err(ReportError::BadValue {
+                field: format!("checkpoint report/{}/hit_weights", state.body),
+                value: state.hit_weights.len() as f64,
+                allowed: "one weight per grain of hit_grains (the checkpoint is damaged)",
+            });
+        }
+        let mut r = CaseRecorder::new(state.body, end_time);
+        r.hit = state
+            .hit_grains
+            .iter()
+            .copied()
+            .zip(state.hit_weights.iter().copied())
+            .collect();
+        r.emitted_real = state.emitted_real;
+        for (point, force) in history {
+            r.record_step(point, force);
+        }
+        Ok(r)
+    }
+
+    /// The state to store with a checkpoint (see [`RecorderState`]).
+    pub fn state(&self) -> RecorderState {
+        RecorderState {
+            body: self.body,
+            hit_grains: self.hit.keys().copied().collect(),
+            hit_weights: self.hit.values().copied().collect(),
+            emitted_real: self.emitted_real,
+        }
+    }
+
     /// The index of the recorded body in `World::bodies()`.
     pub fn body(&self) -> usize {
         self.body
@@ -54,7 +116,7 @@ impl CaseRecorder {
 
     /// Records one step (call after every step).
     pub fn observe(&mut self, world: &World, s: &StepStats) {
-        self.series.push(SeriesPoint {
+        let point = SeriesPoint {
             time: s.time,
             dt: s.dt,
             fluid_interactions: s.fluid_interactions as u64,
@@ -63,13 +125,13 @@ impl CaseRecorder {
             grain_wall_contacts: s.grain_wall_contacts as u64,
             fluid_count: s.fluid_count as u64,
             grain_count: s.grain_count as u64,
-        });
-        if s.time > 0.5 * self.end_time
-            && let Some(f) = s.body_fluid_force.get(self.body)
-        {
-            self.force_sum += *f * s.dt;
-            self.force_time += s.dt;
-        }
+        };
+        let force = s
+            .body_fluid_force
+            .get(self.body)
+            .copied()
+            .unwrap_or(DVec3::ZERO);
+        self.record_step(point, force);
         for (b, imp) in world.last_impacts() {
             if *b == self.body {
                 self.hit.entry(imp.grain).or_insert(imp.weight);
@@ -81,6 +143,15 @@ impl CaseRecorder {
             let start = w.len().saturating_sub(s.grains_emitted);
             self.emitted_real += w[start..].iter().sum::<f64>();
         }
+    }
+
+    /// The series point and the force average of one step (`force` [N] on the body).
+    fn record_step(&mut self, point: SeriesPoint, force: DVec3) {
+        if point.time > 0.5 * self.end_time {
+            self.force_sum += force * point.dt;
+            self.force_time += point.dt;
+        }
+        self.series.push(point);
     }
 
     /// The recorded series.
