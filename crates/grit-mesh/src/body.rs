@@ -39,7 +39,9 @@ pub enum Motion {
         velocity: DVec3,
     },
     /// Rotates about a fixed world axis (e.g. a Pelton runner): rotation angle
-    /// `angular_velocity * t` about `axis` (right-hand rule) through `axis_point`.
+    /// `initial_angle + angular_velocity * t` about `axis` (right-hand rule) through
+    /// `axis_point`, applied to the body's initial pose. Several bodies with the same axis and
+    /// angular velocity and different `initial_angle`s are buckets of one wheel.
     Rotating {
         /// A point on the axis [m], world frame.
         axis_point: DVec3,
@@ -47,6 +49,10 @@ pub enum Motion {
         axis: DVec3,
         /// Angular velocity [rad/s].
         angular_velocity: f64,
+        /// Angle [rad] about `axis` (right-hand rule) by which the body is turned from its
+        /// initial pose at t = 0; in [-2 pi, 2 pi]. Optional in scene files (default 0).
+        #[serde(default)]
+        initial_angle: f64,
     },
     /// Pose given at times (strictly increasing) [s]; position interpolated linearly, rotation
     /// by slerp; held constant outside the table. `positions[k]` is the body origin [m],
@@ -93,8 +99,9 @@ pub struct Body {
 }
 
 impl Body {
-    /// A body at the identity pose. Checks the motion's parameters (finite values, a non-zero
-    /// axis, increasing times, equal table lengths, positive density) and, for `Free`, that
+    /// A body at the identity pose (turned by `initial_angle` for `Rotating`). Checks the
+    /// motion's parameters (finite values, a non-zero axis, an initial angle within one turn,
+    /// increasing times, equal table lengths, positive density) and, for `Free`, that
     /// the mesh is closed and outward-oriented.
     pub fn new(name: &str, mesh: SurfaceMesh, motion: Motion) -> Result<Body, MeshError> {
         let bad = |name: &'static str, value: f64, allowed: &'static str| MeshError::BadParameter {
@@ -114,7 +121,16 @@ impl Body {
                 axis_point,
                 axis,
                 angular_velocity,
+                initial_angle,
             } => {
+                if !(initial_angle.is_finite() && initial_angle.abs() <= 2.0 * std::f64::consts::PI)
+                {
+                    return Err(bad(
+                        "initial_angle",
+                        *initial_angle,
+                        "finite rad in [-2 pi, 2 pi] (radians, not degrees)",
+                    ));
+                }
                 if !axis_point.is_finite() {
                     return Err(bad("axis_point", axis_point.length(), "finite m"));
                 }
@@ -354,9 +370,10 @@ impl Body {
                 axis_point,
                 axis,
                 angular_velocity,
+                initial_angle,
             } => {
                 let n = axis.normalize();
-                let q = DQuat::from_axis_angle(n, angular_velocity * t);
+                let q = DQuat::from_axis_angle(n, initial_angle + angular_velocity * t);
                 self.pose.rotation = (q * p0.rotation).normalize();
                 self.pose.position = *axis_point + q * (p0.position - *axis_point);
                 self.angular_velocity = n * *angular_velocity;

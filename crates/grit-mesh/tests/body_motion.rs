@@ -34,6 +34,7 @@ fn rotating_body_matches_the_rotation_about_its_axis() {
         axis_point: DVec3::new(0.0, -0.5, 0.0),
         axis: DVec3::new(0.0, 0.0, 2.0),
         angular_velocity: 50.0,
+        initial_angle: 0.0,
     };
     let mut body = Body::new("runner", cube(), motion.clone()).unwrap();
     let t = 0.01;
@@ -88,6 +89,7 @@ fn constant_velocity_and_tabulated_motions() {
         axis_point: DVec3::ZERO,
         axis: DVec3::ZERO,
         angular_velocity: 1.0,
+        initial_angle: 0.0,
     };
     assert!(Body::new("bad", cube(), bad_axis).is_err());
 }
@@ -150,6 +152,7 @@ fn motions_round_trip_through_ron() {
             axis_point: DVec3::new(0.0, -0.3, 0.0),
             axis: DVec3::Z,
             angular_velocity: -30.0,
+            initial_angle: 0.3,
         },
         Motion::Tabulated {
             times: vec![0.0, 1.0],
