@@ -23,6 +23,7 @@ register! {
     couple_settling::CoupleSettling,
     couple_jet_grains_plate::CoupleJetGrainsPlate,
     couple_cup::CoupleCup,
+    couple_resolved::CoupleResolved,
     pelton::Pelton,
     sph_hydrostatic::SphHydrostatic,
     sph_dam_break::SphDamBreak,
