@@ -57,6 +57,7 @@ pub mod mie_gruneisen;
 pub mod monaghan_kajtar;
 pub mod monaghan_viscosity;
 pub mod morris_viscosity;
+mod moving_wall_guard;
 mod particle_shifting;
 pub mod phase;
 pub mod settings;

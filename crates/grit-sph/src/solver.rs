@@ -13,6 +13,7 @@ use crate::eos::ResolvedEos;
 use crate::error::{ConfigError, InstabilityCause, Limit, SphError, positive};
 use crate::fluid::Fluid;
 use crate::fluid_rates::{PairContext, PairData, PhaseConst};
+use crate::moving_wall_guard::first_moving_crossing;
 use crate::settings::{DensityMethod, SphSettings};
 use crate::time_step::{TimeStepLimits, max_acceleration};
 use crate::wall::{WallModel, WallSet};
@@ -667,13 +668,24 @@ impl SphSolver {
         let d = self.settings.domain;
         self.build_wall_grids(walls);
         let radius = self.kernel.support();
+        let moving: Vec<bool> = walls
+            .iter()
+            .map(|w| w.velocity.iter().any(|v| *v != DVec3::ZERO))
+            .collect();
         for i in 0..n {
             let from = fluid.position[i];
             let mut to = from + self.half_velocity[i] * dt;
-            for (wall, grid) in walls.iter().zip(&self.wall_grids) {
-                if let Some((p, nrm)) = first_crossing(wall, grid, from, to, radius) {
+            for ((wall, grid), &moving) in walls.iter().zip(&self.wall_grids).zip(&moving) {
+                // Moving walls: drift relative to the wall (moving_wall_guard.rs).
+                let hit = if moving {
+                    first_moving_crossing(wall, grid, from, to, dt, radius)
+                        .map(|c| (c.position, c.normal, c.wall_velocity))
+                } else {
+                    first_crossing(wall, grid, from, to, radius).map(|(p, n)| (p, n, DVec3::ZERO))
+                };
+                if let Some((p, nrm, vw)) = hit {
                     to = p;
-                    let vn = self.half_velocity[i].dot(nrm);
+                    let vn = (self.half_velocity[i] - vw).dot(nrm);
                     if vn < 0.0 {
                         self.half_velocity[i] -= nrm * vn;
                     }
