@@ -2,13 +2,15 @@
 //! millisecond, the cup force along the jet over rho Q V (1 - cos beta), the fluid particles
 //! present and how many grit-sph's no-penetration guard pushed back.
 //!
-//! `cargo run -p grit-couple --example cup_probe -- [quick|full] [end_time_s]`
+//! `cargo run -p grit-couple --example cup_probe -- [quick|full] [end_time_s] [variant...]`
 
 use std::path::Path;
 
 use grit_couple::cone_cup::measured_turning_angle;
 use grit_couple::emit::disc_packing::disc_offsets;
-use grit_couple::scene::{EmitterSpec, MeshSpec, Scene};
+use grit_couple::scene::{
+    EmitterSpec, EosChoice, MeshSpec, Scene, SoundSpeed, ViscosityChoice, WallSlip,
+};
 use grit_couple::world::World;
 
 #[derive(serde::Deserialize)]
@@ -38,6 +40,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     if let Some(t) = args.get(2) {
         scene.end_time = t.parse()?;
+    }
+    // Variants for the energy-budget runs: `alpha=0.01`, `laminar`, `inviscid`, `freeslip`,
+    // `h=1.5` (h/dx), `mach=0.05`.
+    for a in args.iter().skip(3) {
+        let f = scene.fluid.as_mut().ok_or("no fluid")?;
+        match a.split_once('=') {
+            Some(("alpha", x)) => f.viscosity = ViscosityChoice::Artificial { alpha: x.parse()? },
+            Some(("h", x)) => f.h_over_dx = x.parse()?,
+            Some(("mach", x)) => {
+                if let EosChoice::Tait { gamma, .. } = f.eos {
+                    f.eos = EosChoice::Tait {
+                        gamma,
+                        sound_speed: SoundSpeed::Auto { mach: x.parse()? },
+                    };
+                }
+            }
+            None if a == "laminar" => f.viscosity = ViscosityChoice::Laminar,
+            None if a == "inviscid" => f.viscosity = ViscosityChoice::None,
+            None if a == "freeslip" => f.wall_slip = WallSlip::FreeSlip,
+            _ => return Err(format!("unknown variant {a}").into()),
+        }
+        println!("variant {a}");
     }
     let (Some(EmitterSpec::Jet(jet)), Some(MeshSpec::Cup(cup))) = (
         scene.emitters.first().cloned(),
@@ -72,24 +96,48 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             next += 1e-3;
         }
     })?;
-    // Where the fluid is at the end: per 2 mm radial bin, the count, mean height and mean speed.
+    // Where the fluid is at the end: per 1 mm radial bin, the count, the film thickness (volume
+    // over the annulus' surface area: floor flat, wall at `wall_angle`), the mean height, speed,
+    // radial speed, density ratio rho/rho_0 and pressure.
     if let Some(f) = world.fluid() {
-        let mut bins = [(0usize, 0.0f64, 0.0f64); 16];
-        for (p, v) in f.position.iter().zip(&f.velocity) {
-            let k = ((p.truncate().length() / 2e-3) as usize).min(15);
-            bins[k].0 += 1;
-            bins[k].1 += p.z;
-            bins[k].2 += v.length();
+        const BIN: f64 = 1e-3;
+        let nb = 24;
+        let mut bins = vec![[0.0f64; 6]; nb];
+        for i in 0..f.len() {
+            let (p, v) = (f.position[i], f.velocity[i]);
+            let r = p.truncate().length();
+            let k = ((r / BIN) as usize).min(nb - 1);
+            let radial = if r > 0.0 {
+                v.truncate().dot(p.truncate()) / r
+            } else {
+                0.0
+            };
+            let b = &mut bins[k];
+            b[0] += 1.0;
+            b[1] += p.z;
+            b[2] += v.length();
+            b[3] += radial;
+            b[4] += f.density[i] / rho;
+            b[5] += f.pressure[i];
         }
-        for (k, (n, z, v)) in bins.iter().enumerate() {
-            if *n > 0 {
-                let m = *n as f64;
+        let slope = 1.0 / cup.wall_angle.to_radians().cos();
+        for (k, b) in bins.iter().enumerate() {
+            if b[0] > 0.0 {
+                let m = b[0];
+                let (r0, r1) = (k as f64 * BIN, (k + 1) as f64 * BIN);
+                let area = std::f64::consts::PI
+                    * (r1 * r1 - r0 * r0)
+                    * if r0 >= cup.floor_radius { slope } else { 1.0 };
                 println!(
-                    "r {:>2}-{:>2} mm: {n:>5} particles, mean z {:.2} mm, mean speed {:.2} m/s",
-                    2 * k,
-                    2 * k + 2,
-                    z / m * 1e3,
-                    v / m
+                    "r {:>2}-{:>2} mm: {m:>5} particles, film {:.2} dx, mean z {:.2} mm, speed {:.2} m/s, radial {:.2} m/s, rho/rho0 {:.4}, p {:.0} Pa",
+                    k,
+                    k + 1,
+                    m * dx * dx * dx / area / dx,
+                    b[1] / m * 1e3,
+                    b[2] / m,
+                    b[3] / m,
+                    b[4] / m,
+                    b[5] / m
                 );
             }
         }
