@@ -17,7 +17,7 @@ use crate::moving_wall_guard::first_moving_crossing;
 use crate::settings::{DensityMethod, SphSettings};
 use crate::time_step::{TimeStepLimits, max_acceleration};
 use crate::wall::{WallModel, WallSet};
-use crate::wall_guard::first_crossing;
+use crate::wall_guard::{first_crossing, nearest_surface_sample};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -67,7 +67,8 @@ pub struct SphStepReport {
     pub removed_ids: Vec<u64>,
     /// Drifts stopped by the no-penetration guard (particles the wall forces did not hold).
     pub guarded: usize,
-    /// Force of the fluid on each triangle of each wall set, N (`[set][triangle]`).
+    /// Force of the fluid on each triangle of each wall set, N (`[set][triangle]`): the wall
+    /// particles' forces plus the no-penetration guard's impulses over `dt` (`wall_guard.rs`).
     pub triangle_force: Vec<Vec<DVec3>>,
     /// Largest speed at the end of the step, m/s.
     pub max_speed: f64,
@@ -672,22 +673,31 @@ impl SphSolver {
             .iter()
             .map(|w| w.velocity.iter().any(|v| *v != DVec3::ZERO))
             .collect();
+        // The guard's impulses (triangle, N s) per wall, in particle order (wall_guard.rs).
+        let mut guard_impulse: Vec<Vec<(u32, DVec3)>> = vec![Vec::new(); walls.len()];
         for i in 0..n {
             let from = fluid.position[i];
             let mut to = from + self.half_velocity[i] * dt;
-            for ((wall, grid), &moving) in walls.iter().zip(&self.wall_grids).zip(&moving) {
+            let walls_here = walls.iter().zip(&self.wall_grids).zip(&moving);
+            for (s, ((wall, grid), &moving)) in walls_here.enumerate() {
                 // Moving walls: drift relative to the wall (moving_wall_guard.rs).
                 let hit = if moving {
-                    first_moving_crossing(wall, grid, from, to, dt, radius)
-                        .map(|c| (c.position, c.normal, c.wall_velocity))
+                    first_moving_crossing(wall, grid, from, to, dt, radius).map(|c| {
+                        let k = nearest_surface_sample(wall, grid, c.position, radius);
+                        (c.position, c.normal, c.wall_velocity, k)
+                    })
                 } else {
-                    first_crossing(wall, grid, from, to, radius).map(|(p, n)| (p, n, DVec3::ZERO))
+                    first_crossing(wall, grid, from, to, radius)
+                        .map(|c| (c.point, c.normal, DVec3::ZERO, Some(c.sample)))
                 };
-                if let Some((p, nrm, vw)) = hit {
+                if let Some((p, nrm, vw, sample)) = hit {
                     to = p;
                     let vn = (self.half_velocity[i] - vw).dot(nrm);
                     if vn < 0.0 {
                         self.half_velocity[i] -= nrm * vn;
+                        if let Some(k) = sample {
+                            guard_impulse[s].push((wall.triangle[k], nrm * (fluid.mass[i] * vn)));
+                        }
                     }
                     guarded += 1;
                 }
@@ -715,6 +725,13 @@ impl SphSolver {
             }
         };
         timings.add(&t);
+        // The momentum the guard removed went into the wall (Newton's third law): booked on the
+        // crossed triangle after the wall forces of the end-of-step evaluation.
+        for (wall, hits) in walls.iter_mut().zip(&guard_impulse) {
+            for &(tri, j) in hits {
+                wall.triangle_force[tri as usize] += j / dt;
+            }
+        }
         let t1 = Instant::now();
         for i in 0..n {
             let e = extra_acceleration.map(|x| x[i]).unwrap_or(DVec3::ZERO);

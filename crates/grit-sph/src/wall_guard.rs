@@ -3,21 +3,39 @@
 //! side and its velocity's normal component into the wall removed. It acts only on particles
 //! the wall forces failed to stop, so it guarantees zero leakage through walls of any
 //! thickness, including walls thinner than the particle spacing.
+//!
+//! The guard is a wall force: the normal momentum `m v_n` it removes is handed to the wall.
+//! The solver books `-m v_n n / dt` (N) on the triangle of the surface sample that was crossed,
+//! in particle-index order, so the per-triangle and body forces keep the fluid-wall momentum
+//! balance (Newton's third law) when the guard engages (issues 5 and 8: in grit-couple's
+//! `couple_cup` case, ~0.19 N of the expected 0.94 N went through the guard, unbooked).
 
 use crate::cell_grid::CellGrid;
 use crate::wall::WallSet;
 use glam::DVec3;
 
-/// If the segment `from -> to` crosses a surface patch of `wall`, returns the point on the wet
-/// side where the particle is put back and the patch normal.
+/// Where a drift crossed a wall's surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Crossing {
+    /// Point on the wet side where the particle is put back, m.
+    pub point: DVec3,
+    /// Unit normal of the crossed patch, into the fluid.
+    pub normal: DVec3,
+    /// Index of the crossed surface sample in the wall set (its `triangle` takes the impulse).
+    pub sample: usize,
+}
+
+/// If the segment `from -> to` crosses a surface patch of `wall`, returns the first crossing
+/// along the segment (the point on the wet side where the particle is put back, the patch
+/// normal and the sample crossed).
 pub(crate) fn first_crossing(
     wall: &WallSet,
     grid: &CellGrid,
     from: DVec3,
     to: DVec3,
     radius: f64,
-) -> Option<(DVec3, DVec3)> {
-    let mut best: Option<(f64, DVec3, DVec3)> = None;
+) -> Option<Crossing> {
+    let mut best: Option<(f64, DVec3, DVec3, usize)> = None;
     let half = 0.5 * wall.spacing;
     // Patch radius covering a square sample cell (diagonal / 2) with a margin.
     let patch = 0.75 * wall.spacing;
@@ -36,9 +54,157 @@ pub(crate) fn first_crossing(
             let c = grid.image(from - a) + step * t;
             let lateral = c - n * c.dot(n);
             if lateral.length() <= patch && best.is_none_or(|b| t < b.0) {
-                best = Some((t, from + step * t, n));
+                best = Some((t, from + step * t, n, w));
             }
         }
     });
-    best.map(|(_, c, n)| (c + n * (0.05 * wall.spacing), n))
+    best.map(|(_, c, n, w)| Crossing {
+        point: c + n * (0.05 * wall.spacing),
+        normal: n,
+        sample: w,
+    })
+}
+
+/// The surface sample of `wall` whose surface point (anchor) is nearest to `point` among the
+/// samples within `radius` (m) of it, ties to the lower index; `None` when there is none.
+/// Used to book a moving-wall crossing (`moving_wall_guard.rs`) on a triangle.
+pub(crate) fn nearest_surface_sample(
+    wall: &WallSet,
+    grid: &CellGrid,
+    point: DVec3,
+    radius: f64,
+) -> Option<usize> {
+    let half = 0.5 * wall.spacing;
+    let mut best: Option<(f64, usize)> = None;
+    grid.for_each_within(&wall.position, point, radius, |w, _, _| {
+        if wall.depth[w] > half + 1e-12 * wall.spacing {
+            return;
+        }
+        let r2 = grid.image(point - wall.anchor(w)).length_squared();
+        if best.is_none_or(|b| r2 < b.0 || (r2 == b.0 && w < b.1)) {
+            best = Some((r2, w));
+        }
+    });
+    best.map(|(_, w)| w)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Domain, Eos, Fluid, FluidPhase, SoundSpeed, SphSettings, SphSolver, Viscosity};
+    use crate::{WallModel, WallSet};
+    use glam::DVec3;
+
+    /// A lone particle shot at a plane wall so fast that it crosses the surface within one
+    /// step: the guard stops it, and the momentum it removes must reappear as force on the
+    /// crossed triangle (Newton's third law, momentum conserved to round-off). The wall is a
+    /// Monaghan-Kajtar set with a negligible strength (1e-30 m^2/s^2), so the guard is the only
+    /// wall force; the lone particle has no neighbours, no gravity acts, so its own rates vanish.
+    #[test]
+    fn guard_momentum_is_booked_on_the_crossed_triangle() {
+        let dx = 1e-3;
+        let phase = FluidPhase {
+            rest_density: 1000.0,
+            eos: Eos::Tait {
+                gamma: 7.0,
+                sound_speed: SoundSpeed::Given(100.0),
+            },
+            viscosity: Viscosity {
+                dynamic: 0.0,
+                artificial_alpha: 0.0,
+            },
+            pressure_floor: None,
+        };
+        let domain = Domain {
+            min: DVec3::splat(-0.01),
+            max: DVec3::splat(0.01),
+            periodic: [false; 3],
+        };
+        let mut settings = SphSettings::new(dx, phase, domain);
+        settings.gravity = DVec3::ZERO;
+        let mut solver = SphSolver::new(settings).unwrap();
+        // The plane z = 0, [-5, 5] dx square as two triangles (0: x >= y half, 1: x < y half).
+        let l = 5.0 * dx;
+        let v = [
+            DVec3::new(-l, -l, 0.0),
+            DVec3::new(l, -l, 0.0),
+            DVec3::new(l, l, 0.0),
+            DVec3::new(-l, l, 0.0),
+        ];
+        let mut walls = vec![
+            WallSet::from_triangles(
+                &v,
+                &[[0, 1, 2], [0, 2, 3]],
+                dx,
+                1,
+                WallModel::MonaghanKajtar { strength: 1e-30 },
+            )
+            .unwrap(),
+        ];
+        let mut fluid = Fluid::new();
+        let v0 = DVec3::new(3.0, 0.0, -50.0);
+        let m = solver.particle_mass(0);
+        fluid.push(DVec3::new(0.3 * dx, 0.1 * dx, 0.05 * dx), v0, 1000.0, m, 0);
+        let (dt, _) = solver.stable_dt(&fluid);
+        assert!(v0.z.abs() * dt > 0.05 * dx, "the drift must cross the wall");
+        let report = solver.step(&mut fluid, &mut walls, None, dt).unwrap();
+        assert_eq!(report.guarded, 1);
+        let x = fluid.position[0];
+        assert!(x.z > 0.0 && x.z < 0.1 * dx, "put back on the wet side: {x}");
+        let v1 = fluid.velocity[0];
+        assert!(v1.z.abs() < 1e-9 && (v1.x - v0.x).abs() < 1e-9, "{v1}");
+        // Momentum: what the particle lost, the wall took, on the triangle under it.
+        let f = &report.triangle_force[0];
+        let lost = (v0 - v1) * m;
+        assert!(
+            (f[0] * dt - lost).length() < 1e-9 * lost.length(),
+            "{f:?} vs {lost}"
+        );
+        assert!(f[1].length() < 1e-9 * f[0].length(), "{f:?}");
+        assert!(
+            f[0].z < 0.0,
+            "the wall is pushed away from the fluid: {f:?}"
+        );
+    }
+
+    /// The nearest surface sample of a two-triangle plane lies on the triangle under the point.
+    #[test]
+    fn nearest_sample_is_on_the_triangle_below() {
+        let dx = 1e-3;
+        let l = 5.0 * dx;
+        let v = [
+            DVec3::new(-l, -l, 0.0),
+            DVec3::new(l, -l, 0.0),
+            DVec3::new(l, l, 0.0),
+            DVec3::new(-l, l, 0.0),
+        ];
+        let model = WallModel::Adami {
+            slip: crate::Slip::NoSlip,
+        };
+        let wall = WallSet::from_triangles(&v, &[[0, 1, 2], [0, 2, 3]], dx, 3, model).unwrap();
+        let mut grid = crate::cell_grid::CellGrid::default();
+        grid.rebuild(
+            DVec3::splat(-2.0 * l),
+            DVec3::splat(2.0 * l),
+            2.6 * dx,
+            [false; 3],
+            &wall.position,
+        );
+        for (p, tri) in [
+            (DVec3::new(2.0, -1.0, 0.1), 0),
+            (DVec3::new(-2.0, 1.0, 0.1), 1),
+        ] {
+            let w = super::nearest_surface_sample(&wall, &grid, p * dx, 2.6 * dx).unwrap();
+            assert_eq!(wall.triangle[w], tri);
+            assert!(
+                wall.depth[w] < dx,
+                "a surface sample: depth {}",
+                wall.depth[w]
+            );
+        }
+        let far = DVec3::new(0.0, 0.0, 10.0 * dx);
+        assert_eq!(
+            super::nearest_surface_sample(&wall, &grid, far, 2.6 * dx),
+            None
+        );
+    }
 }
