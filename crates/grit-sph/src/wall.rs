@@ -218,8 +218,9 @@ impl WallSet {
     }
 
     /// Walls of a rectangular tank whose fluid region is the box `[min, max]` (m): particles on
-    /// the lattice `min + (i + 1/2) spacing` filling a shell `layers` spacings thick outside the
-    /// box (so corners are filled), without a lid when `open_top` (the +z face), and without
+    /// a lattice filling a shell `layers` spacings thick outside the box (so corners are
+    /// filled), counted from each face (depths (k + 1/2) spacing; along a face the cells are
+    /// the box size over its rounded number of spacings), without a lid when `open_top` (the +z face), and without
     /// walls across a `periodic` axis (there the shell spans `[min, max)` exactly). Each
     /// particle belongs to the face (see [`BOX_FACES`]) nearest to it; its normal points from
     /// it to its nearest point of the box. Monaghan-Kajtar walls put one layer on the faces.
@@ -278,26 +279,37 @@ impl WallSet {
             }
             return Ok(w);
         }
-        let layers = layers.max(1) as i64;
-        let mut lo = [0i64; 3];
-        let mut hi = [0i64; 3];
+        // Per axis, the lattice coordinates and cell widths: inside the box `n` cells of width
+        // size / n (n = size / spacing rounded), outside it `layers` cells of width `spacing`
+        // counted from each face, so the first layer always sits at depth spacing / 2 from
+        // its face (a lattice counted from `min` alone ends up to half a spacing off the far
+        // face when the size is not a multiple of the spacing: that face then had no surface
+        // samples for the no-penetration guard, and fluid walked out through it).
+        let layers = layers.max(1);
+        let mut coords: [Vec<(f64, f64)>; 3] = [Vec::new(), Vec::new(), Vec::new()];
         for a in 0..3 {
-            let n = (size[a] / spacing).round() as i64;
-            if periodic[a] {
-                hi[a] = n;
-            } else {
-                lo[a] = -layers;
-                hi[a] = n + layers;
+            let n = ((size[a] / spacing).round() as usize).max(1);
+            let cell = size[a] / n as f64;
+            let below = !periodic[a];
+            let above = !(periodic[a] || (a == 2 && open_top));
+            if below {
+                for l in (0..layers).rev() {
+                    coords[a].push((min[a] - (l as f64 + 0.5) * spacing, spacing));
+                }
+            }
+            for i in 0..n {
+                coords[a].push((min[a] + (i as f64 + 0.5) * cell, cell));
+            }
+            if above {
+                for l in 0..layers {
+                    coords[a].push((max[a] + (l as f64 + 0.5) * spacing, spacing));
+                }
             }
         }
-        if open_top && !periodic[2] {
-            hi[2] = (size.z / spacing).round() as i64;
-        }
-        for k in lo[2]..hi[2] {
-            for j in lo[1]..hi[1] {
-                for i in lo[0]..hi[0] {
-                    let p =
-                        min + DVec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * spacing;
+        for &(z, wz) in &coords[2] {
+            for &(y, wy) in &coords[1] {
+                for &(x, wx) in &coords[0] {
+                    let p = DVec3::new(x, y, z);
                     let q = p.clamp(min, max);
                     let mut d = q - p;
                     let mut outside = false;
@@ -331,7 +343,7 @@ impl WallSet {
                         }
                     }
                     let len = d.length();
-                    w.add(p, d / len, len, spacing * spacing * spacing, face);
+                    w.add(p, d / len, len, wx * wy * wz, face);
                 }
             }
         }
@@ -418,6 +430,44 @@ mod tests {
             )
             .is_err()
         );
+    }
+
+    #[test]
+    fn box_shell_fits_sizes_that_are_not_multiples_of_the_spacing() {
+        // 3.22 x 1.0 x 1.0 (SPHERIC test 2) at 0.06 and 0.04: every closed face has surface
+        // samples at depth spacing/2 (the guard's samples), and the shell's volume is the
+        // outer box minus the inner box exactly.
+        for dx in [0.06, 0.04] {
+            let size = DVec3::new(3.22, 1.0, 1.0);
+            let w = WallSet::box_tank(
+                DVec3::ZERO,
+                size,
+                dx,
+                3,
+                false,
+                [false; 3],
+                WallModel::Adami { slip: Slip::NoSlip },
+            )
+            .unwrap();
+            for face in 0..6u32 {
+                let surface = (0..w.len())
+                    .filter(|&k| w.triangle[k] == face && (w.depth[k] - 0.5 * dx).abs() < 1e-9)
+                    .count();
+                assert!(
+                    surface > 0,
+                    "dx {dx}: face {} has no surface samples",
+                    BOX_FACES[face as usize]
+                );
+            }
+            let vol: f64 = w.volume.iter().sum();
+            let outer = (size + DVec3::splat(6.0 * dx)).element_product();
+            let expected = outer - size.element_product();
+            assert!(
+                (vol - expected).abs() < 1e-9 * expected,
+                "dx {dx}: {vol} vs {expected}"
+            );
+            assert!(w.depth.iter().all(|d| *d >= 0.5 * dx - 1e-12));
+        }
     }
 
     #[test]
