@@ -306,6 +306,15 @@ impl Scene {
                 );
             }
         }
+        if let Some(floor) = f.pressure_floor
+            && !(floor.is_finite() && floor <= 0.0)
+        {
+            p.push(
+                "fluid.pressure_floor",
+                format!("pressure floor {floor} Pa is not a finite value <= 0"),
+                "use Some(0.0) for free jets and films, a negative value to allow some tension, or None",
+            );
+        }
         for (i, phase) in f.full_stress_phases.iter().enumerate() {
             if *phase != 0 {
                 p.push(

@@ -90,6 +90,7 @@ fn defaults_keep_old_scenes_unchanged() {
     assert!(f.thin_wall_occlusion);
     assert_eq!(f.shifting, ShiftingChoice::Off);
     assert!(f.full_stress_phases.is_empty());
+    assert_eq!(f.pressure_floor, None);
     // deny_unknown_fields still applies inside the shifting variant.
     let bad = COLUMN.replace("max_shift: 0.1)", "max_shift: 0.1, cap: 1.0)");
     assert!(ron::from_str::<Scene>(&bad).is_err());
@@ -101,7 +102,10 @@ fn bad_values_are_flagged_with_their_paths() {
         .replace("strength: 4.0", "strength: -1.0")
         .replace("surface_threshold: 2.75", "surface_threshold: 4.0")
         .replace("max_shift: 0.1", "max_shift: 0.0")
-        .replace("full_stress_phases: [0]", "full_stress_phases: [0, 2]");
+        .replace(
+            "full_stress_phases: [0]",
+            "full_stress_phases: [0, 2], pressure_floor: Some(500.0)",
+        );
     let scene: Scene = ron::from_str(&bad).unwrap();
     let paths = problem_paths(&scene);
     for want in [
@@ -109,6 +113,7 @@ fn bad_values_are_flagged_with_their_paths() {
         "fluid.shifting.surface_threshold",
         "fluid.shifting.max_shift",
         "fluid.full_stress_phases[1]",
+        "fluid.pressure_floor",
     ] {
         assert!(paths.iter().any(|p| p == want), "{want} not in {paths:?}");
     }

@@ -38,6 +38,13 @@ pub struct FluidSpec {
     /// viscosity; default none.
     #[serde(default)]
     pub full_stress_phases: Vec<u8>,
+    /// Pressure floor [Pa] (grit-sph `FluidPhase::pressure_floor`): the equation of state never
+    /// returns less, so a film or spray thinner than the kernel support (whose summed density
+    /// falls below rho_0) is not held back by tension it cannot physically carry. `Some(0.0)` is
+    /// the usual choice for free jets and thin films (measured: jet into a cup, force 0.72 ->
+    /// 0.99 of rho Q V (1 - cos beta), docs/VALIDATION.md); default `None` (no floor).
+    #[serde(default)]
+    pub pressure_floor: Option<f64>,
 }
 
 fn default_true() -> bool {

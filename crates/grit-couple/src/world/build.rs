@@ -225,7 +225,7 @@ impl World {
                         sound_speed: grit_sph::SoundSpeed::Given(c),
                     },
                     viscosity,
-                    pressure_floor: None,
+                    pressure_floor: f.pressure_floor,
                 };
                 let domain = grit_sph::Domain {
                     min: scene.domain.min,
