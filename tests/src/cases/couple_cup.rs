@@ -13,32 +13,10 @@
 use std::path::Path;
 
 use grit_couple::cone_cup::measured_turning_angle;
-use grit_couple::emit::disc_packing::disc_offsets;
-use grit_couple::scene::{EmitterSpec, MeshSpec, Scene};
-use grit_couple::world::World;
-use serde::Deserialize;
+use grit_couple::scene::{EmitterSpec, MeshSpec};
 
+use super::jet_force::{JetForceParams, emitted_area, mean_body_force};
 use crate::regress::{CaseContext, Observable, RegressionCase};
-
-/// One run of the case.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Run {
-    /// The scene (emitters[0] the jet, bodies[0] the cup).
-    scene: Scene,
-    /// Start of the averaging window [s] (the force is averaged from here to the end).
-    average_from: f64,
-}
-
-/// Parameters of `data/cases/couple_cup.ron`.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Params {
-    /// The full run (the 10 % check).
-    full: Run,
-    /// The quick run (coarse and short: a drift check).
-    quick: Run,
-}
 
 /// The case (see the module documentation).
 pub struct CoupleCup;
@@ -53,9 +31,9 @@ impl RegressionCase for CoupleCup {
     }
 
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Observable>, String> {
-        let p: Params = ctx.load_params(self.name())?;
+        let p: JetForceParams = ctx.load_params(self.name())?;
         let run = if ctx.quick { p.quick } else { p.full };
-        let scene = run.scene;
+        let scene = &run.scene;
         let Some(EmitterSpec::Jet(jet)) = scene.emitters.first().cloned() else {
             return Err("emitters[0] must be the jet".into());
         };
@@ -66,36 +44,14 @@ impl RegressionCase for CoupleCup {
         let beta = measured_turning_angle(&cup.triangles(), cup.centre, axis)
             .ok_or("the cup has no rim triangles")?;
         let (rho, _) = scene.fluid_material().ok_or("the scene needs a fluid")?;
-        let dx = scene
-            .fluid
-            .as_ref()
-            .map(|f| f.spacing)
-            .ok_or("the scene needs a fluid")?;
-        let q = disc_offsets(jet.diameter, dx).len() as f64 * dx * dx * jet.speed;
+        let q = emitted_area(scene, &jet)? * jet.speed;
         let expected = rho * q * jet.speed * (1.0 - beta.to_radians().cos());
-        let mut world =
-            World::from_scene(&scene, Path::new(&ctx.data_dir)).map_err(|e| e.to_string())?;
-        let (mut impulse, mut window, mut balanced) = (0.0, 0.0, true);
-        world
-            .run_until(scene.end_time, |w, s| {
-                balanced &= w.mass_balances();
-                if s.time > run.average_from {
-                    impulse += s.body_fluid_force[0].dot(axis) * s.dt;
-                    window += s.dt;
-                }
-            })
-            .map_err(|e| e.to_string())?;
-        if window <= 0.0 {
-            return Err(format!(
-                "average_from {} s is after the end {} s",
-                run.average_from, scene.end_time
-            ));
-        }
+        let (force, balanced) = mean_body_force(&run, Path::new(&ctx.data_dir), axis)?;
         Ok(vec![
             Observable::new("turning_angle", beta, "deg"),
             Observable::new(
                 "force_over_rho_q_v_1_minus_cos_beta",
-                impulse / window / expected,
+                force / expected,
                 "1",
             ),
             Observable::new("mass_balance_exact", if balanced { 1.0 } else { 0.0 }, "1"),

@@ -8,32 +8,10 @@
 
 use std::path::Path;
 
-use grit_couple::emit::disc_packing::disc_offsets;
-use grit_couple::scene::{EmitterSpec, Scene};
-use grit_couple::world::World;
-use serde::Deserialize;
+use grit_couple::scene::EmitterSpec;
 
+use super::jet_force::{JetForceParams, emitted_area, mean_body_force};
 use crate::regress::{CaseContext, Observable, RegressionCase};
-
-/// One run of the case.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Run {
-    /// The scene (one jet, one plate).
-    scene: Scene,
-    /// Start of the averaging window [s] (the force is averaged from here to the end).
-    average_from: f64,
-}
-
-/// Parameters of `data/cases/couple_jet_plate.ron`.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Params {
-    /// The full run.
-    full: Run,
-    /// The quick run (coarse, short: a drift check, not the 5 % check).
-    quick: Run,
-}
 
 /// The case (see the module documentation).
 pub struct CoupleJetPlate;
@@ -48,40 +26,18 @@ impl RegressionCase for CoupleJetPlate {
     }
 
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Observable>, String> {
-        let p: Params = ctx.load_params(self.name())?;
+        let p: JetForceParams = ctx.load_params(self.name())?;
         let run = if ctx.quick { p.quick } else { p.full };
-        let scene = run.scene;
+        let scene = &run.scene;
         let Some(EmitterSpec::Jet(jet)) = scene.emitters.first().cloned() else {
             return Err("emitters[0] must be the jet".into());
         };
         let (rho, _) = scene.fluid_material().ok_or("the scene needs a fluid")?;
-        let dx = scene
-            .fluid
-            .as_ref()
-            .map(|f| f.spacing)
-            .ok_or("the scene needs a fluid")?;
-        let area = disc_offsets(jet.diameter, dx).len() as f64 * dx * dx;
-        let flux = rho * area * jet.speed * jet.speed;
-        let mut world =
-            World::from_scene(&scene, Path::new(&ctx.data_dir)).map_err(|e| e.to_string())?;
-        let (mut impulse, mut window, mut balanced) = (0.0, 0.0, true);
-        world
-            .run_until(scene.end_time, |w, s| {
-                balanced &= w.mass_balances();
-                if s.time > run.average_from {
-                    impulse += s.body_fluid_force[0].dot(jet.direction.normalize()) * s.dt;
-                    window += s.dt;
-                }
-            })
-            .map_err(|e| e.to_string())?;
-        if window <= 0.0 {
-            return Err(format!(
-                "average_from {} s is after the end {} s",
-                run.average_from, scene.end_time
-            ));
-        }
+        let flux = rho * emitted_area(scene, &jet)? * jet.speed * jet.speed;
+        let (force, balanced) =
+            mean_body_force(&run, Path::new(&ctx.data_dir), jet.direction.normalize())?;
         Ok(vec![
-            Observable::new("force_over_momentum_flux", impulse / window / flux, "1"),
+            Observable::new("force_over_momentum_flux", force / flux, "1"),
             Observable::new("mass_balance_exact", if balanced { 1.0 } else { 0.0 }, "1"),
         ])
     }

@@ -5,6 +5,9 @@
 
 use crate::regress::RegressionCase;
 
+/// Helpers shared by the jet-force cases (not a case).
+mod jet_force;
+
 /// Declares each case module and lists its case type in [`all`].
 macro_rules! register {
     ($($module:ident :: $case:ident),* $(,)?) => {
