@@ -33,6 +33,7 @@ register! {
     sph_poiseuille::SphPoiseuille,
     sph_jet_plate::SphJetPlate,
     sph_spheric2::SphSpheric2,
+    sph_spheric2_fine::SphSpheric2Fine,
 }
 
 /// The registered case called `name`.

@@ -29,7 +29,7 @@ use crate::regress::{CaseContext, Observable, RegressionCase};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct Params {
+pub(crate) struct Params {
     /// Particle spacing of the full run, m.
     spacing: f64,
     /// Particle spacing of the quick run, m.
@@ -52,7 +52,7 @@ struct Params {
     pressure_threshold: f64,
 }
 
-/// The case (see the module documentation).
+/// The case (see the module documentation), at the spacing of `data/cases/sph_spheric2.ron`.
 pub struct SphSpheric2;
 
 /// Tank length, width, height (m).
@@ -165,159 +165,163 @@ impl RegressionCase for SphSpheric2 {
     }
 
     fn run(&self, ctx: &CaseContext) -> Result<Vec<Observable>, String> {
-        let p: Params = ctx.load_params(self.name())?;
-        let read = |f: &str| {
-            std::fs::read_to_string(ctx.data_file(&format!("references/spheric_test2/{f}")))
-                .map_err(|e| format!("spheric_test2/{f}: {e}"))
-        };
-        let levels = read_table(&read("water_level.dat")?);
-        let pressures = read_table(&read("pressure.dat")?);
-        let col = |rows: &[Vec<f64>], k: usize| -> Vec<(f64, f64)> {
-            rows.iter()
-                .filter(|r| r.len() > k)
-                .map(|r| (r[0], r[k]))
-                .collect()
-        };
-        let (exp_h2, exp_h4, exp_p1) = (col(&levels, 2), col(&levels, 4), col(&pressures, 1));
-        if exp_h2.is_empty() || exp_p1.is_empty() {
-            return Err("spheric_test2: empty experimental tables".into());
-        }
-        let (dx, t_end) = if ctx.quick {
-            (p.quick_spacing, p.quick_end_time)
-        } else {
-            (p.spacing, p.end_time)
-        };
-        let g = 9.81;
-        let c0 = p.sound_factor * (2.0 * g * COLUMN_DEPTH).sqrt();
-        let phase = FluidPhase {
-            rest_density: 1000.0,
-            eos: Eos::Tait {
-                gamma: 7.0,
-                sound_speed: SoundSpeed::Given(c0),
-            },
-            viscosity: Viscosity {
-                dynamic: p.viscosity,
-                artificial_alpha: p.alpha,
-            },
-            pressure_floor: None,
-        };
-        let tank = DVec3::from(TANK);
-        let domain = Domain {
-            min: DVec3::splat(-0.2),
-            max: tank + 0.2,
-            periodic: [false; 3],
-        };
-        let mut settings = SphSettings::new(dx, phase, domain);
-        settings.gravity = DVec3::new(0.0, 0.0, -g);
-        let mut solver = SphSolver::new(settings).map_err(|e| e.to_string())?;
-        let model = WallModel::Adami {
-            slip: Slip::FreeSlip,
-        };
-        let (bv, bt) = box_mesh();
-        let mut walls = vec![
-            WallSet::box_tank(DVec3::ZERO, tank, dx, 3, false, [false; 3], model)
-                .map_err(|e| e.to_string())?,
-            WallSet::from_triangles(&bv, &bt, dx, 3, model).map_err(|e| e.to_string())?,
-        ];
-        // Front-face (+x) particles of the box within the support of P1.
-        let p1 = DVec3::from(P1);
-        let kernel = WendlandC2::new(solver.smoothing_length());
-        let probe: Vec<(usize, f64)> = (0..walls[1].len())
-            .filter(|&k| walls[1].normal[k].x > 0.9)
-            .map(|k| (k, kernel.value((walls[1].position[k] - p1).length())))
-            .filter(|(_, w)| *w > 0.0)
-            .collect();
-        let probe_weight: f64 = probe.iter().map(|(_, w)| w).sum();
-        if probe.is_empty() {
-            return Err("spheric_test2: no box wall particle near P1".into());
-        }
-        // Water column on a lattice fitted to its extent (masses from the cell volume).
-        let ext = DVec3::new(TANK[0] - COLUMN_X, TANK[1], COLUMN_DEPTH);
-        let n: Vec<usize> = (0..3)
-            .map(|a| ((ext[a] / dx).round() as usize).max(1))
-            .collect();
-        let cell = DVec3::new(
-            ext.x / n[0] as f64,
-            ext.y / n[1] as f64,
-            ext.z / n[2] as f64,
-        );
-        let vol = cell.x * cell.y * cell.z;
-        let mut fluid = Fluid::new();
-        for k in 0..n[2] {
-            for j in 0..n[1] {
-                for i in 0..n[0] {
-                    let x = DVec3::new(COLUMN_X, 0.0, 0.0)
-                        + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * cell;
-                    let rho = solver.hydrostatic_density(0, COLUMN_DEPTH - x.z);
-                    fluid.push(x, DVec3::ZERO, rho, rho * vol, 0);
-                }
-            }
-        }
-        let n0 = fluid.len();
-        // Gauge lines.
-        let h = solver.smoothing_length();
-        let dz = 0.25 * dx;
-        let nz = ((TANK[2] + 2.0 * h) / dz).ceil() as usize;
-        let line = |x: f64| -> Vec<DVec3> {
-            (0..nz)
-                .map(|k| DVec3::new(x, GAUGE_Y, -2.0 * h + (k as f64 + 0.5) * dz))
-                .collect()
-        };
-        let mut points = line(H2_X);
-        points.extend(line(H4_X));
-        let (mut s_h2, mut s_h4, mut s_p1) = (Vec::new(), Vec::new(), Vec::new());
-        let mut sample = |solver: &mut SphSolver, fluid: &Fluid, walls: &[WallSet]| {
-            let f = solver.interpolate(fluid, &points);
-            let h2: f64 = f[..nz].iter().map(|s| s.fraction).sum::<f64>() * dz;
-            let h4: f64 = f[nz..].iter().map(|s| s.fraction).sum::<f64>() * dz;
-            let pw: f64 = probe
-                .iter()
-                .map(|(k, w)| walls[1].pressure[*k] * w)
-                .sum::<f64>()
-                / probe_weight;
-            s_h2.push((fluid.time, h2));
-            s_h4.push((fluid.time, h4));
-            s_p1.push((fluid.time, pw));
-        };
-        sample(&mut solver, &fluid, &walls);
-        let mut steps = 0usize;
-        let mut next = p.sample_interval;
-        while fluid.time < t_end - 1e-12 {
-            if steps.is_multiple_of(64) {
-                let order = solver.locality_order(&fluid);
-                fluid.permute(&order);
-            }
-            let max_dt = (next - fluid.time).max(1e-9);
-            solver
-                .step_adaptive(&mut fluid, &mut walls, None, max_dt)
-                .map_err(|e| e.to_string())?;
-            steps += 1;
-            if fluid.time >= next - 1e-12 {
-                sample(&mut solver, &fluid, &walls);
-                next += p.sample_interval;
-            }
-        }
-        let (pk, pk_t) = peak(&s_p1, t_end);
-        Ok(vec![
-            Observable::new("h2_rms_error", rms(&s_h2, &exp_h2, t_end), "m"),
-            Observable::new("h4_rms_error", rms(&s_h4, &exp_h4, t_end), "m"),
-            Observable::new("p1_rms_error", rms(&s_p1, &exp_p1, t_end), "Pa"),
-            Observable::new(
-                "h2_arrival_time",
-                arrival(&s_h2, p.level_threshold, t_end),
-                "s",
-            ),
-            Observable::new(
-                "p1_arrival_time",
-                arrival(&s_p1, p.pressure_threshold, t_end),
-                "s",
-            ),
-            Observable::new("p1_peak", pk, "Pa"),
-            Observable::new("p1_peak_time", pk_t, "s"),
-            Observable::new("h4_at_end", interp(&s_h4, t_end), "m"),
-            Observable::new("particles_lost", (n0 - fluid.len()) as f64, "1"),
-            Observable::new("fluid_particles", n0 as f64, "1"),
-            Observable::new("steps", steps as f64, "1"),
-        ])
+        run_spheric2(ctx, ctx.load_params(self.name())?)
     }
+}
+
+/// Runs the case with the parameters `p` and returns its observables.
+pub(crate) fn run_spheric2(ctx: &CaseContext, p: Params) -> Result<Vec<Observable>, String> {
+    let read = |f: &str| {
+        std::fs::read_to_string(ctx.data_file(&format!("references/spheric_test2/{f}")))
+            .map_err(|e| format!("spheric_test2/{f}: {e}"))
+    };
+    let levels = read_table(&read("water_level.dat")?);
+    let pressures = read_table(&read("pressure.dat")?);
+    let col = |rows: &[Vec<f64>], k: usize| -> Vec<(f64, f64)> {
+        rows.iter()
+            .filter(|r| r.len() > k)
+            .map(|r| (r[0], r[k]))
+            .collect()
+    };
+    let (exp_h2, exp_h4, exp_p1) = (col(&levels, 2), col(&levels, 4), col(&pressures, 1));
+    if exp_h2.is_empty() || exp_p1.is_empty() {
+        return Err("spheric_test2: empty experimental tables".into());
+    }
+    let (dx, t_end) = if ctx.quick {
+        (p.quick_spacing, p.quick_end_time)
+    } else {
+        (p.spacing, p.end_time)
+    };
+    let g = 9.81;
+    let c0 = p.sound_factor * (2.0 * g * COLUMN_DEPTH).sqrt();
+    let phase = FluidPhase {
+        rest_density: 1000.0,
+        eos: Eos::Tait {
+            gamma: 7.0,
+            sound_speed: SoundSpeed::Given(c0),
+        },
+        viscosity: Viscosity {
+            dynamic: p.viscosity,
+            artificial_alpha: p.alpha,
+        },
+        pressure_floor: None,
+    };
+    let tank = DVec3::from(TANK);
+    let domain = Domain {
+        min: DVec3::splat(-0.2),
+        max: tank + 0.2,
+        periodic: [false; 3],
+    };
+    let mut settings = SphSettings::new(dx, phase, domain);
+    settings.gravity = DVec3::new(0.0, 0.0, -g);
+    let mut solver = SphSolver::new(settings).map_err(|e| e.to_string())?;
+    let model = WallModel::Adami {
+        slip: Slip::FreeSlip,
+    };
+    let (bv, bt) = box_mesh();
+    let mut walls = vec![
+        WallSet::box_tank(DVec3::ZERO, tank, dx, 3, false, [false; 3], model)
+            .map_err(|e| e.to_string())?,
+        WallSet::from_triangles(&bv, &bt, dx, 3, model).map_err(|e| e.to_string())?,
+    ];
+    // Front-face (+x) particles of the box within the support of P1.
+    let p1 = DVec3::from(P1);
+    let kernel = WendlandC2::new(solver.smoothing_length());
+    let probe: Vec<(usize, f64)> = (0..walls[1].len())
+        .filter(|&k| walls[1].normal[k].x > 0.9)
+        .map(|k| (k, kernel.value((walls[1].position[k] - p1).length())))
+        .filter(|(_, w)| *w > 0.0)
+        .collect();
+    let probe_weight: f64 = probe.iter().map(|(_, w)| w).sum();
+    if probe.is_empty() {
+        return Err("spheric_test2: no box wall particle near P1".into());
+    }
+    // Water column on a lattice fitted to its extent (masses from the cell volume).
+    let ext = DVec3::new(TANK[0] - COLUMN_X, TANK[1], COLUMN_DEPTH);
+    let n: Vec<usize> = (0..3)
+        .map(|a| ((ext[a] / dx).round() as usize).max(1))
+        .collect();
+    let cell = DVec3::new(
+        ext.x / n[0] as f64,
+        ext.y / n[1] as f64,
+        ext.z / n[2] as f64,
+    );
+    let vol = cell.x * cell.y * cell.z;
+    let mut fluid = Fluid::new();
+    for k in 0..n[2] {
+        for j in 0..n[1] {
+            for i in 0..n[0] {
+                let x = DVec3::new(COLUMN_X, 0.0, 0.0)
+                    + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * cell;
+                let rho = solver.hydrostatic_density(0, COLUMN_DEPTH - x.z);
+                fluid.push(x, DVec3::ZERO, rho, rho * vol, 0);
+            }
+        }
+    }
+    let n0 = fluid.len();
+    // Gauge lines.
+    let h = solver.smoothing_length();
+    let dz = 0.25 * dx;
+    let nz = ((TANK[2] + 2.0 * h) / dz).ceil() as usize;
+    let line = |x: f64| -> Vec<DVec3> {
+        (0..nz)
+            .map(|k| DVec3::new(x, GAUGE_Y, -2.0 * h + (k as f64 + 0.5) * dz))
+            .collect()
+    };
+    let mut points = line(H2_X);
+    points.extend(line(H4_X));
+    let (mut s_h2, mut s_h4, mut s_p1) = (Vec::new(), Vec::new(), Vec::new());
+    let mut sample = |solver: &mut SphSolver, fluid: &Fluid, walls: &[WallSet]| {
+        let f = solver.interpolate(fluid, &points);
+        let h2: f64 = f[..nz].iter().map(|s| s.fraction).sum::<f64>() * dz;
+        let h4: f64 = f[nz..].iter().map(|s| s.fraction).sum::<f64>() * dz;
+        let pw: f64 = probe
+            .iter()
+            .map(|(k, w)| walls[1].pressure[*k] * w)
+            .sum::<f64>()
+            / probe_weight;
+        s_h2.push((fluid.time, h2));
+        s_h4.push((fluid.time, h4));
+        s_p1.push((fluid.time, pw));
+    };
+    sample(&mut solver, &fluid, &walls);
+    let mut steps = 0usize;
+    let mut next = p.sample_interval;
+    while fluid.time < t_end - 1e-12 {
+        if steps.is_multiple_of(64) {
+            let order = solver.locality_order(&fluid);
+            fluid.permute(&order);
+        }
+        let max_dt = (next - fluid.time).max(1e-9);
+        solver
+            .step_adaptive(&mut fluid, &mut walls, None, max_dt)
+            .map_err(|e| e.to_string())?;
+        steps += 1;
+        if fluid.time >= next - 1e-12 {
+            sample(&mut solver, &fluid, &walls);
+            next += p.sample_interval;
+        }
+    }
+    let (pk, pk_t) = peak(&s_p1, t_end);
+    Ok(vec![
+        Observable::new("h2_rms_error", rms(&s_h2, &exp_h2, t_end), "m"),
+        Observable::new("h4_rms_error", rms(&s_h4, &exp_h4, t_end), "m"),
+        Observable::new("p1_rms_error", rms(&s_p1, &exp_p1, t_end), "Pa"),
+        Observable::new(
+            "h2_arrival_time",
+            arrival(&s_h2, p.level_threshold, t_end),
+            "s",
+        ),
+        Observable::new(
+            "p1_arrival_time",
+            arrival(&s_p1, p.pressure_threshold, t_end),
+            "s",
+        ),
+        Observable::new("p1_peak", pk, "Pa"),
+        Observable::new("p1_peak_time", pk_t, "s"),
+        Observable::new("h4_at_end", interp(&s_h4, t_end), "m"),
+        Observable::new("particles_lost", (n0 - fluid.len()) as f64, "1"),
+        Observable::new("fluid_particles", n0 as f64, "1"),
+        Observable::new("steps", steps as f64, "1"),
+    ])
 }
