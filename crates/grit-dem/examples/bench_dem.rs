@@ -126,6 +126,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         results.push(state);
     }
+    // FNV-1a of the final positions' bits: equal across code versions means bit-identical.
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in results.iter().take(1).flatten() {
+        for c in [p.x, p.y, p.z] {
+            h = (h ^ c.to_bits()).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    println!("final positions hash {h:016x}");
     if results.len() > 1 {
         println!(
             "1-thread and {}-thread final positions identical: {}",

@@ -15,6 +15,7 @@ use crate::contact::ContactState;
 use crate::error::DemError;
 use crate::grains::Grains;
 use crate::hertz::CONTACT_TIME_COEFF;
+use crate::pair_history::PairHistory;
 use crate::pair_list::PairList;
 use crate::wall::WallRef;
 use glam::DVec3;
@@ -104,7 +105,7 @@ impl DemSolver {
         external_force: &[DVec3],
         pair_force: &[PairForce],
         pair_roll: &[DVec3],
-        old_state: &[ContactState],
+        old_state: &PairHistory,
         old_active: &[bool],
         time: f64,
         dt: f64,
@@ -147,7 +148,7 @@ impl DemSolver {
             .iter()
             .map(|&k| {
                 if old_active.get(k).copied().unwrap_or(false) {
-                    (old_state[k], true)
+                    (old_state.get(k, true), true)
                 } else {
                     (ContactState::default(), false)
                 }

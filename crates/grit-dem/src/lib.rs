@@ -44,6 +44,7 @@ pub mod grains;
 pub mod hertz;
 pub mod lattice;
 pub mod material;
+pub mod pair_history;
 pub mod pair_list;
 pub mod restitution;
 pub mod rng;

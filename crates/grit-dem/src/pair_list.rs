@@ -8,9 +8,9 @@
 //! contact histories carry over by a merge, and a per-grain index (CSR) lists each grain's pairs
 //! in ascending pair order for the fixed-order gather of pair forces.
 
-use crate::contact::ContactState;
 use crate::error::DemError;
 use crate::grains::Grains;
+use crate::pair_history::PairHistory;
 use glam::DVec3;
 use grit_kernels::{CellGrid, GridSpec};
 use rayon::prelude::*;
@@ -28,7 +28,7 @@ pub struct PairList {
     /// (lower id, higher id), ascending.
     pub key: Vec<(u64, u64)>,
     /// Contact history of each pair; meaningful only where `active` is set.
-    pub state: Vec<ContactState>,
+    pub state: PairHistory,
     /// True where the pair touched at the last accepted step (its `state` is live).
     pub active: Vec<bool>,
     /// True where a touching pair is an impact being sub-stepped on its own (it began inside a
@@ -209,7 +209,12 @@ impl PairList {
             found.par_sort_unstable_by_key(|p| (p.0, p.1));
         }
         // Carry histories over by merging the two sorted key lists.
-        let mut state = vec![ContactState::default(); found.len()];
+        let mut state = PairHistory {
+            keep_extra: self.state.keep_extra,
+            ..PairHistory::default()
+        };
+        state.resize(found.len());
+        let mut active = vec![false; found.len()];
         let mut local = vec![false; found.len()];
         let mut o = 0;
         for (k, p) in found.iter().enumerate() {
@@ -218,14 +223,15 @@ impl PairList {
                 o += 1;
             }
             if o < self.key.len() && self.key[o] == key && self.active[o] {
-                state[k] = self.state[o];
+                state.set(k, &self.state.get(o, true));
+                active[k] = true;
                 local[k] = self.local.get(o).copied().unwrap_or(false);
             }
         }
         self.key = found.iter().map(|p| (p.0, p.1)).collect();
         self.i = found.iter().map(|p| p.2).collect();
         self.j = found.iter().map(|p| p.3).collect();
-        self.active = state.iter().map(|s| s.active).collect();
+        self.active = active;
         self.state = state;
         self.local = local;
         // Per-grain CSR, ascending pair index per grain.

@@ -12,6 +12,7 @@ use crate::hertz::CONTACT_TIME_COEFF;
 use crate::material::{
     DemMaterial, effective_modulus, effective_shear_modulus, pair_yield_pressure,
 };
+use crate::pair_history::PairHistory;
 use crate::pair_list::PairList;
 use crate::wall::{WallHit, WallRef};
 use crate::wall_load::WallLoad;
@@ -95,7 +96,7 @@ pub struct DemSolver {
     pair_props: Vec<PairProps>,
     rayleigh_per_radius: Vec<f64>,
     pairs: PairList,
-    next_state: Vec<ContactState>,
+    next_state: PairHistory,
     next_active: Vec<bool>,
     pair_force: Vec<PairForce>,
     pair_roll: Vec<DVec3>,
@@ -319,8 +320,11 @@ impl DemSolver {
             materials,
             pair_props,
             rayleigh_per_radius,
-            pairs: PairList::default(),
-            next_state: Vec::new(),
+            pairs: PairList {
+                state: PairHistory::for_model(&config.contact),
+                ..PairList::default()
+            },
+            next_state: PairHistory::for_model(&config.contact),
             next_active: Vec::new(),
             pair_force: Vec::new(),
             pair_roll: Vec::new(),
@@ -534,7 +538,7 @@ impl DemSolver {
         // Pair pass: forces and new histories into scratch buffers (committed only if the step
         // is accepted), limits reduced; fixed chunks, each a plain loop.
         let np = self.pairs.len();
-        self.next_state.resize(np, ContactState::default());
+        self.next_state.resize(np);
         self.next_active.resize(np, false);
         self.pair_force.resize(np, PairForce::default());
         self.pair_roll.resize(np, DVec3::ZERO);
@@ -546,19 +550,28 @@ impl DemSolver {
         let (q_min, tr_min, touching, impacts) = {
             let this = &*self;
             let g = &*grains;
+            // The extra histories (onset speed, Thornton-Ning maxima) only where kept.
+            let mut extra: Vec<Option<&mut [[f64; 3]]>> = if next_state.keep_extra {
+                next_state.extra.chunks_mut(PAIR_CHUNK).map(Some).collect()
+            } else {
+                (0..np.div_ceil(PAIR_CHUNK)).map(|_| None).collect()
+            };
             let parts: Vec<(Q2, f64, usize, Vec<u32>)> = next_state
+                .xi
                 .par_chunks_mut(PAIR_CHUNK)
+                .zip(extra.par_iter_mut())
                 .zip(pair_force.par_chunks_mut(PAIR_CHUNK))
                 .zip(next_active.par_chunks_mut(PAIR_CHUNK))
                 .zip(pair_roll.par_chunks_mut(PAIR_CHUNK))
                 .enumerate()
-                .map(|(c, (((sc, fc), ac), rc))| {
+                .map(|(c, ((((xc, ec), fc), ac), rc))| {
                     let mut acc = (Q2::NONE, f64::INFINITY, 0usize, Vec::new());
-                    for (o, (((st, pf), act), roll)) in
-                        sc.iter_mut().zip(fc).zip(ac).zip(rc).enumerate()
+                    for (o, (((xi, pf), act), roll)) in
+                        xc.iter_mut().zip(fc).zip(ac).zip(rc).enumerate()
                     {
                         let k = c * PAIR_CHUNK + o;
-                        let r = this.eval_pair(g, k, st, pf, act, roll, dt, x10);
+                        let ex = ec.as_deref_mut().map(|e| &mut e[o]);
+                        let r = this.eval_pair(g, k, xi, ex, pf, act, roll, dt, x10);
                         acc.0 = acc.0.min(r.q);
                         acc.1 = acc.1.min(r.tr);
                         acc.2 += r.touching;
@@ -774,7 +787,7 @@ impl DemSolver {
         if let Some(o) = outcome {
             impact_substeps = o.substeps;
             for (&k, (st, act)) in impact_set.pairs.iter().zip(o.states) {
-                self.pairs.state[k] = st;
+                self.pairs.state.set(k, &st);
                 self.pairs.active[k] = act;
                 self.pairs.local[k] = act;
             }
@@ -815,7 +828,8 @@ impl DemSolver {
         &self,
         g: &Grains,
         k: usize,
-        st: &mut ContactState,
+        xi_out: &mut DVec3,
+        extra_out: Option<&mut [f64; 3]>,
         pf: &mut PairForce,
         act: &mut bool,
         roll_out: &mut DVec3,
@@ -852,14 +866,18 @@ impl DemSolver {
             };
         }
         let was = self.pairs.active[k];
-        *st = if was {
-            self.pairs.state[k]
+        let mut st = if was {
+            self.pairs.state.get(k, true)
         } else {
             ContactState::default()
         };
         *act = true;
         let local = was && self.pairs.local.get(k).copied().unwrap_or(false);
-        let (q, f) = self.eval_touching(g, i, j, st, roll_out, dt);
+        let (q, f) = self.eval_touching(g, i, j, &mut st, roll_out, dt);
+        *xi_out = st.xi;
+        if let Some(e) = extra_out {
+            *e = [st.impact_speed, st.delta_max, st.f_max];
+        }
         *pf = f;
         let tr = self.rayleigh_pair(g, i, j);
         if local && (q.exceeds(x10) || self.config.rayleigh_fraction.is_some_and(|fr| dt > fr * tr))

@@ -17,6 +17,7 @@ pub use columns::{ColumnData, StateColumn, StateColumns, StateError};
 use super::{DemSolver, WallContact};
 use crate::contact::ContactState;
 use crate::grains::Grains;
+use crate::pair_history::PairHistory;
 use crate::pair_list::PairList;
 use glam::DVec3;
 
@@ -51,10 +52,16 @@ impl DemSolver {
         c.put_u64("pairs/key_low", p.key.iter().map(|k| k.0).collect());
         c.put_u64("pairs/key_high", p.key.iter().map(|k| k.1).collect());
         let live: Vec<ContactState> = p
-            .state
+            .active
             .iter()
-            .zip(&p.active)
-            .map(|(s, a)| if *a { *s } else { ContactState::default() })
+            .enumerate()
+            .map(|(k, a)| {
+                if *a {
+                    p.state.get(k, true)
+                } else {
+                    ContactState::default()
+                }
+            })
             .collect();
         put_contact_states(&mut c, "pairs/state", &live);
         c.put_bool("pairs/active", &p.active);
@@ -221,11 +228,19 @@ impl DemSolver {
         grains.layout_version = layout_version;
         // A literal without `..`: a field added to the list fails to compile here until it is
         // saved too.
+        let mut history = PairHistory {
+            keep_extra: self.pairs.state.keep_extra,
+            ..PairHistory::default()
+        };
+        history.resize(np);
+        for (k, s) in pstate.iter().enumerate() {
+            history.set(k, s);
+        }
         self.pairs = PairList {
             i: pi,
             j: pj,
             key: lo.into_iter().zip(hi).collect(),
-            state: pstate,
+            state: history,
             active: pactive,
             local,
             start: pstart,
