@@ -213,10 +213,34 @@ pub struct ContactOutput {
     pub hertz_energy: f64,
 }
 
+/// sqrt(6 G*/E*): the ratio of the tangential to the normal viscoelastic damping coefficient
+/// (sqrt(k_t / (K delta^(1/2))), k_t = 8 G* sqrt(R* delta), K = 4/3 E* sqrt(R*)) for effective
+/// moduli `e_star`, `g_star` [Pa]; 0 where `e_star` is not positive.
+pub fn shear_root(e_star: f64, g_star: f64) -> f64 {
+    if e_star > 0.0 {
+        (6.0 * g_star / e_star).max(0.0).sqrt()
+    } else {
+        0.0
+    }
+}
+
 impl PreparedContact {
     /// Evaluates the contact and advances its history over `dt` [s].
     #[inline(always)]
     pub fn evaluate(&self, c: &ContactInput, state: &mut ContactState, dt: f64) -> ContactOutput {
+        self.evaluate_with(c, state, dt, shear_root(c.e_star, c.g_star))
+    }
+
+    /// `evaluate` with `shear_root` = `shear_root(c.e_star, c.g_star)` worked out by the
+    /// caller (once per material pair instead of once per contact).
+    #[inline(always)]
+    pub fn evaluate_with(
+        &self,
+        c: &ContactInput,
+        state: &mut ContactState,
+        dt: f64,
+        shear_root: f64,
+    ) -> ContactOutput {
         let n = c.normal;
         let d = c.overlap;
         let vn = c.rel_velocity.dot(n);
@@ -240,6 +264,11 @@ impl PreparedContact {
             ),
             _ => kc * s * d,
         };
+        // The viscoelastic normal coefficient alpha sqrt(m* K delta^(1/2)) [kg/s], or 0.
+        let eta_n = match self.damping {
+            PreparedDamping::Viscoelastic(alpha) => alpha * (c.m_star * kc * s).sqrt(),
+            _ => 0.0,
+        };
         let fn_total = match self.damping {
             PreparedDamping::None => elastic,
             PreparedDamping::Hysteresis(coef) => {
@@ -249,9 +278,7 @@ impl PreparedContact {
                     elastic
                 }
             }
-            PreparedDamping::Viscoelastic(alpha) => {
-                elastic + alpha * (c.m_star * kc * s).sqrt() * delta_dot
-            }
+            PreparedDamping::Viscoelastic(_) => elastic + eta_n * delta_dot,
         }
         .max(0.0);
         let vt = c.rel_velocity - vn * n;
@@ -275,13 +302,10 @@ impl PreparedContact {
                 xi += vt * dt;
                 let kt = 8.0 * c.g_star * s;
                 // Tangential damping with the normal law's coefficient (Tsuji et al. 1992):
-                // eta_t = alpha sqrt(m* k_t), as eta_n = alpha sqrt(m* K delta^(1/2)).
-                let eta = match self.damping {
-                    PreparedDamping::Viscoelastic(alpha) if alpha > 0.0 => {
-                        alpha * (c.m_star * kt).sqrt()
-                    }
-                    _ => 0.0,
-                };
+                // eta_t = alpha sqrt(m* k_t), as eta_n = alpha sqrt(m* K delta^(1/2)); since
+                // k_t / (K delta^(1/2)) = 8 G* / (4/3 E*) = 6 G*/E* is fixed per material pair,
+                // eta_t = eta_n sqrt(6 G*/E*) with no square root per contact.
+                let eta = eta_n * shear_root;
                 let mut ft = -kt * xi - eta * vt;
                 let limit = t.friction * fn_total;
                 let mag2 = ft.length_squared();
@@ -312,5 +336,48 @@ impl PreparedContact {
             slip,
             hertz_energy: 0.4 * kc * s * d * d,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// eta_t = eta_n sqrt(6 G*/E*) is alpha sqrt(m* k_t) (k_t = 8 G* sqrt(R* delta)): the
+    /// sliding-free tangential force of a contact with no spring history is -eta_t v_t, checked
+    /// against the direct formula to 1e-12 relative.
+    #[test]
+    fn tangential_damping_from_the_shear_root_is_alpha_sqrt_m_kt() {
+        let model = ContactModel {
+            damping: Damping::Viscoelastic { restitution: 0.5 },
+            tangential: Some(Tangential { friction: 1e6 }),
+            ..Default::default()
+        };
+        let p = model.prepare().unwrap();
+        let PreparedDamping::Viscoelastic(alpha) = p.damping else {
+            panic!("viscoelastic damping expected");
+        };
+        let (e_star, g_star) = (3.3e7, 1.3e7);
+        let input = ContactInput {
+            normal: DVec3::Z,
+            overlap: 2e-6,
+            rel_velocity: DVec3::new(0.01, 0.0, -0.1),
+            r_star: 5e-4,
+            m_star: 5.5e-6,
+            e_star,
+            g_star,
+            yield_pressure: None,
+        };
+        let mut st = ContactState::default();
+        // dt = 0: the spring stays empty, the force is the damper's alone.
+        let out = p.evaluate(&input, &mut st, 0.0);
+        let kt = 8.0 * g_star * (input.r_star * input.overlap).sqrt();
+        let direct = -alpha * (input.m_star * kt).sqrt() * 0.01;
+        assert!(
+            (out.tangential.x - direct).abs() <= 1e-12 * direct.abs(),
+            "{} vs {direct}",
+            out.tangential.x
+        );
+        assert_eq!(shear_root(0.0, g_star), 0.0);
     }
 }

@@ -34,6 +34,8 @@ struct PairProps {
     e_star: f64,
     g_star: f64,
     yield_pressure: Option<f64>,
+    /// `contact::shear_root(e_star, g_star)`.
+    shear_root: f64,
 }
 
 /// Force and torque parts of one grain pair: the force on grain i (grain j gets its negative)
@@ -303,10 +305,12 @@ impl DemSolver {
         let mut pair_props = Vec::with_capacity(nm * nm);
         for a in &materials {
             for b in &materials {
+                let (e_star, g_star) = (effective_modulus(a, b), effective_shear_modulus(a, b));
                 pair_props.push(PairProps {
-                    e_star: effective_modulus(a, b),
-                    g_star: effective_shear_modulus(a, b),
+                    e_star,
+                    g_star,
                     yield_pressure: pair_yield_pressure(a, b),
+                    shear_root: crate::contact::shear_root(e_star, g_star),
                 });
             }
         }
@@ -942,7 +946,7 @@ impl DemSolver {
             g_star: p.g_star,
             yield_pressure: p.yield_pressure,
         };
-        let out = self.contact.evaluate(&input, st, dt);
+        let out = self.contact.evaluate_with(&input, st, dt, p.shear_root);
         // Step limit (as in `pair_limit`, from the values at hand).
         let vn = dv.dot(n);
         let q = Q2::new(
@@ -1231,7 +1235,9 @@ impl DemSolver {
                     yield_pressure: p.yield_pressure,
                 };
                 let s = &mut states[pos];
-                let out = self.contact.evaluate(&input, &mut s.state, dt_s);
+                let out = self
+                    .contact
+                    .evaluate_with(&input, &mut s.state, dt_s, p.shear_root);
                 s.triangle = hit.triangle;
                 s.point = hit.point;
                 s.normal = n;
