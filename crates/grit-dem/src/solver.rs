@@ -165,6 +165,8 @@ struct WallCtx {
     plane_speed: Vec<f64>,
     planes: Vec<FastPlane>,
     all_planes: bool,
+    /// Largest plane speed [m/s] (0 without planes).
+    max_plane_speed: f64,
 }
 
 /// A plane wall reduced to what the free-flight test needs.
@@ -198,10 +200,12 @@ impl WallCtx {
             })
             .collect::<Vec<_>>();
         let all_planes = planes.len() == unit_walls.len();
+        let max_plane_speed = planes.iter().map(|p| p.speed).fold(0.0, f64::max);
         Self {
             plane_speed,
             planes,
             all_planes,
+            max_plane_speed,
         }
     }
 }
@@ -1010,13 +1014,23 @@ impl DemSolver {
         // Fast path: no wall contact to continue and no plane within reach of this step.
         if states.is_empty() {
             let clear = if ctx.all_planes {
+                // First a bound for every face at once: |v.n| <= |v|_1 (unit normals), so a
+                // grain this far inside every face is clear with one dot product per face;
+                // otherwise the face's own test below decides (the same answer whenever the
+                // bound holds, since the bound is never below the face's own motion).
+                let l1 = |a: DVec3| a.x.abs() + a.y.abs() + a.z.abs();
+                let bound = (l1(v) + l1(a_other) * dt + ctx.max_plane_speed) * dt * 1.000_001;
+                let far = r + 1e-12 * r + bound;
                 ctx.planes.iter().all(|p| {
+                    let s = x.dot(p.normal) - p.offset;
+                    if s >= far {
+                        return true;
+                    }
                     // The step moves the centre along the normal by (v.n + a.n dt) dt: bound
                     // the motion towards each face by its approaching parts.
                     let (vn, an) = (v.dot(p.normal), a_other.dot(p.normal));
                     let margin = r + 1e-12 * r;
                     let toward = ((-vn).max(0.0) + (-an).max(0.0) * dt + p.speed) * dt * 1.000_001;
-                    let s = x.dot(p.normal) - p.offset;
                     s >= margin + toward
                         || (p.thickness >= 0.0 && {
                             let away = (vn.max(0.0) + an.max(0.0) * dt + p.speed) * dt * 1.000_001;
