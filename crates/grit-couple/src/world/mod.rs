@@ -31,6 +31,7 @@ pub use checkpoint::{
 pub use error::WorldError;
 pub use stats::StepStats;
 
+use crate::coupling::drag::drag_force;
 use crate::coupling::fluid_forces::{FluidSample, ForceModel, grain_response};
 use crate::coupling::interpolation::{
     FluidView, KernelNeighbour, gather_reactions, sample_fluid, spread_reaction,
@@ -731,6 +732,18 @@ impl World {
             (Some(f), Some(c)) => PenaltyContact::for_fluid(f.spacing, c),
             _ => PenaltyContact::for_fluid(f64::NAN, f64::NAN),
         };
+        // Two-way: the fluid's material acceleration includes the grains' reaction of this
+        // step, which grit-sph's stored acceleration leaves out (it has neither gravity nor extra
+        // forces). Its drag part does not depend on Du/Dt: it is spread first and added to the
+        // Du/Dt the added-mass term samples. Without it a settling suspension carried an extra
+        // C_a phi of its load (tests/hindered_settling.rs: 1/(1 + 1.5 phi) instead of 1/(1 + phi)).
+        let mut ck = ck;
+        if two_way {
+            let extra = drag_reaction_acceleration(&ck, &self.force_model, d, &resolved);
+            for (a, e) in ck.material_acceleration.iter_mut().zip(&extra) {
+                *a += *e;
+            }
+        }
         #[allow(clippy::type_complexity)]
         let per_grain: Vec<(DVec3, Vec<(usize, usize, DVec3)>, usize, bool)> = (0..d.grains.len())
             .into_par_iter()
@@ -850,6 +863,45 @@ fn resolved_contact(
             }
         });
     (on_grain, records, n, n > 0)
+}
+
+/// Acceleration [m/s^2] of every fluid particle from the drag reactions of the unresolved grains
+/// (parcel weights included), spread and gathered like the full reactions (fixed order).
+fn drag_reaction_acceleration(
+    ck: &CouplingKernel<'_>,
+    model: &ForceModel,
+    d: &DemPart,
+    resolved: &[bool],
+) -> Vec<DVec3> {
+    let f = ck.fluid;
+    let mut records: Vec<(usize, usize, DVec3)> = (0..d.grains.len())
+        .into_par_iter()
+        .with_min_len(64)
+        .flat_map_iter(|i| {
+            let mut out = Vec::new();
+            if resolved[i] {
+                return out;
+            }
+            let (nb, sample) = ck.sample(d.grains.position[i]);
+            if let Some(s) = sample {
+                let drag = drag_force(
+                    &model.drag,
+                    s.density,
+                    s.viscosity,
+                    2.0 * d.grains.radius[i],
+                    s.velocity,
+                    d.grains.velocity[i],
+                );
+                spread_reaction(&f.mass, &f.density, &nb, i, -drag * d.weight[i], &mut out);
+            }
+            out
+        })
+        .collect();
+    gather_reactions(&mut records, f.len())
+        .iter()
+        .zip(&f.mass)
+        .map(|(force, m)| *force / *m)
+        .collect()
 }
 
 /// The fluid's neighbour grid and arrays for kernel interpolation at grains.
