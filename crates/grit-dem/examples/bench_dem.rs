@@ -100,6 +100,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let cpu0 = cpu_seconds();
             let mut contacts = 0;
             let mut rebuild_secs = 0.0;
+            let (mut events, mut wall_contacts, mut substepped) = (0usize, 0usize, 0usize);
             for _ in 0..steps {
                 let t0 = Instant::now();
                 let rep = solver.step(&mut grains, &walls, &[], t, dt)?;
@@ -109,11 +110,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 t += dt;
                 rebuilds += rep.rebuilt as usize;
                 contacts = rep.grain_contacts;
+                events += rep.events.len();
+                wall_contacts += rep.wall_contacts;
+                substepped += rep.substepped_grains;
             }
             let secs = start.elapsed().as_secs_f64();
             let cpu = cpu_seconds() - cpu0;
             let rate = placed as f64 * steps as f64 / secs;
             println!("  steps with a Verlet rebuild took {rebuild_secs:.2} s of wall time in all");
+            let per = |c: usize| c as f64 / steps.max(1) as f64;
+            println!(
+                "  per step: {:.0} wall contacts, {:.0} wall contact events, {:.0} wall-sub-stepped grains",
+                per(wall_contacts),
+                per(events),
+                per(substepped)
+            );
             println!(
                 "  {placed} grains: wall {secs:.2} s, process CPU {cpu:.2} s ({:.3} M grain-steps per CPU-second)",
                 placed as f64 * steps as f64 / cpu * 1e-6
