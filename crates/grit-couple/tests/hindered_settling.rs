@@ -208,12 +208,12 @@ fn two_way_coupling_slows_a_settling_suspension_by_its_load() {
         (1.0 - phi).powf(4.65)
     );
     // One-way: the single-grain Stokes slip within 4 % (the column sinks at 12 times the slip,
-    // which limits what the time mean can resolve; measured 2.6 % low).
+    // which limits what the time mean can resolve; measured 0.05 % off).
     assert!(
         (one / expect_one - 1.0).abs() < 0.04,
         "one-way slip {one} vs {expect_one}"
     );
-    // Two-way: the slip of grit's force balance, u_t / (1 + phi), within 4 % (measured 1.4 %
+    // Two-way: the slip of grit's force balance, u_t / (1 + phi), within 4 % (measured 2.4 %
     // low); it differs from the one-way answer by 10 %.
     assert!(
         (two / expect_two - 1.0).abs() < 0.04,

@@ -26,6 +26,7 @@ register! {
     couple_settling::CoupleSettling,
     couple_jet_grains_plate::CoupleJetGrainsPlate,
     couple_cup::CoupleCup,
+    couple_bucket::CoupleBucket,
     couple_resolved::CoupleResolved,
     pelton::Pelton,
     sph_hydrostatic::SphHydrostatic,
