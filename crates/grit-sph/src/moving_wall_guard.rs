@@ -6,7 +6,10 @@
 //! the surface where the wet-side test hides it from all wall forces). Here the drift is taken
 //! relative to each surface sample, `(v_f - v_w) dt` (the sample's motion linearised over the
 //! step: a rotating wall turns by `omega dt`, 2e-4 rad per step in the rotating Pelton case), and
-//! a crossing particle is put back on the wet side of the sample's END-of-step position.
+//! a crossing particle is put back on the wet side of the sample's END-of-step position. As for
+//! walls at rest (`wall_guard.rs`, sharp convex edges), the put-back is checked like a drift:
+//! when the step from `from` to the put-back point, relative to the wall, crosses another
+//! surface patch, the particle is kept at `from` carried with the wall (`from + v_w dt`).
 
 use crate::cell_grid::CellGrid;
 use crate::wall::WallSet;
@@ -25,8 +28,31 @@ pub(crate) struct MovingCrossing {
 
 /// If the drift `from -> to` over `dt` (s), taken relative to the moving surface samples of
 /// `wall`, crosses a surface patch, returns the first crossing. For a wall at rest this is the
-/// test of `wall_guard::first_crossing`.
+/// test of `wall_guard::first_crossing` (put-back checked the same way).
 pub(crate) fn first_moving_crossing(
+    wall: &WallSet,
+    grid: &CellGrid,
+    from: DVec3,
+    to: DVec3,
+    dt: f64,
+    radius: f64,
+) -> Option<MovingCrossing> {
+    let hit = first_moving_patch_crossing(wall, grid, from, to, dt, radius)?;
+    // The put-back must not cross another patch (relative to the wall): else stay at `from`,
+    // moving with the wall at the crossed sample.
+    if first_moving_patch_crossing(wall, grid, from, hit.position, dt, radius).is_some() {
+        return Some(MovingCrossing {
+            position: from + hit.wall_velocity * dt,
+            ..hit
+        });
+    }
+    Some(hit)
+}
+
+/// The first crossing of the drift `from -> to` over `dt` (s), relative to each moving surface
+/// sample, through that sample's disc patch (0.75 spacing), with the put-back point 0.05
+/// spacing in front of the sample's end-of-step position.
+fn first_moving_patch_crossing(
     wall: &WallSet,
     grid: &CellGrid,
     from: DVec3,

@@ -4,6 +4,14 @@
 //! the wall forces failed to stop, so it guarantees zero leakage through walls of any
 //! thickness, including walls thinner than the particle spacing.
 //!
+//! A disc patch reaches past its triangle's edges (0.75 dx around a sub-triangle centroid), so
+//! next to a sharp convex edge a drift that stays outside the wall can cross the extended plane
+//! of a triangle of the other face. The put-back step along that triangle's normal then may
+//! cross the neighbouring face INTO the wall (measured: the stationary quick Pelton preset's
+//! one leak, at the knife edge where the cup meets the side wall, `tests/knife_edge_guard.rs`).
+//! The put-back is therefore checked like a drift: when it crosses another surface patch, the
+//! particle is kept where its drift began (it was on the wet side there).
+//!
 //! The guard is a wall force: the normal momentum `m v_n` it removes is handed to the wall.
 //! The solver books `-m v_n n / dt` (N) on the triangle of the surface sample that was crossed,
 //! in particle-index order, so the per-triangle and body forces keep the fluid-wall momentum
@@ -27,7 +35,9 @@ pub(crate) struct Crossing {
 
 /// If the segment `from -> to` crosses a surface patch of `wall`, returns the first crossing
 /// along the segment (the point on the wet side where the particle is put back, the patch
-/// normal and the sample crossed).
+/// normal and the sample crossed). The put-back point is 0.05 spacing in front of the crossed
+/// patch; if the step from `from` to it would cross another surface patch (a sharp convex
+/// edge, see the module doc), the particle is put back at `from` instead.
 pub(crate) fn first_crossing(
     wall: &WallSet,
     grid: &CellGrid,
@@ -35,6 +45,29 @@ pub(crate) fn first_crossing(
     to: DVec3,
     radius: f64,
 ) -> Option<Crossing> {
+    let (c, n, w) = first_patch_crossing(wall, grid, from, to, radius)?;
+    let put_back = c + n * (0.05 * wall.spacing);
+    let point = match first_patch_crossing(wall, grid, from, put_back, radius) {
+        Some(_) => from,
+        None => put_back,
+    };
+    Some(Crossing {
+        point,
+        normal: n,
+        sample: w,
+    })
+}
+
+/// The first crossing of the segment `from -> to` through a surface patch of `wall` (the
+/// disc of radius 0.75 spacing around a surface sample's anchor, in the sample's plane, crossed
+/// from its wet side): the crossing point (m), the patch normal and the sample index.
+fn first_patch_crossing(
+    wall: &WallSet,
+    grid: &CellGrid,
+    from: DVec3,
+    to: DVec3,
+    radius: f64,
+) -> Option<(DVec3, DVec3, usize)> {
     let mut best: Option<(f64, DVec3, DVec3, usize)> = None;
     let half = 0.5 * wall.spacing;
     // Patch radius covering a square sample cell (diagonal / 2) with a margin.
@@ -58,11 +91,7 @@ pub(crate) fn first_crossing(
             }
         }
     });
-    best.map(|(_, c, n, w)| Crossing {
-        point: c + n * (0.05 * wall.spacing),
-        normal: n,
-        sample: w,
-    })
+    best.map(|(_, c, n, w)| (c, n, w))
 }
 
 /// The surface sample of `wall` whose surface point (anchor) is nearest to `point` among the
