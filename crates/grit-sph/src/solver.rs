@@ -487,12 +487,14 @@ impl SphSolver {
                 velocity: &fluid.velocity,
                 density: &fluid.density,
                 pressure: &fluid.pressure,
+                mass: &fluid.mass,
                 phase: &fluid.phase,
             };
-            for wall in walls.iter_mut() {
+            for (wall, wall_grid) in walls.iter_mut().zip(&self.wall_grids) {
                 if let WallModel::Adami { slip } = wall.model {
                     extrapolate_wall_state(
                         wall,
+                        wall_grid,
                         slip,
                         &view,
                         &self.grid,
