@@ -101,7 +101,9 @@ impl PairList {
                     let (r, m) = (grains.radius[a], grains.mass[a]);
                     let (x, v) = (grains.position[a], grains.velocity[a]);
                     ok &= (r > 0.0) & (r < f64::INFINITY) & (m > 0.0) & (m < f64::INFINITY);
-                    ok &= x.is_finite() & v.is_finite();
+                    // A NaN or infinite component makes the sum non-finite (finite values that
+                    // overflow it only send the caller to the detailed check, which passes).
+                    ok &= (x.x + x.y + x.z + (v.x + v.y + v.z)).is_finite();
                     ok &= (grains.material[a] as usize) < materials;
                     r_max = r_max.max(r);
                     if built && !out {
