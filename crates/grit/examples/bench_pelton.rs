@@ -76,6 +76,7 @@ struct Options {
     end_time: f64,
     out: PathBuf,
     threads: Option<usize>,
+    trace_entries: bool,
     scenes: Vec<(String, PathBuf)>,
 }
 
@@ -84,6 +85,7 @@ fn parse_args(root: &Path) -> Result<Options, String> {
         end_time: 2.0e-3,
         out: root.join("target/bench/pelton"),
         threads: None,
+        trace_entries: false,
         scenes: Vec::new(),
     };
     let mut args = std::env::args().skip(1);
@@ -99,6 +101,7 @@ fn parse_args(root: &Path) -> Result<Options, String> {
                     .ok_or(format!("--end-time {v}: give a time > 0 in seconds"))?;
             }
             "--out" => o.out = PathBuf::from(value("--out")?),
+            "--trace-entries" => o.trace_entries = true,
             "--threads" => {
                 let v = value("--threads")?;
                 o.threads = Some(
@@ -132,6 +135,94 @@ fn parse_args(root: &Path) -> Result<Options, String> {
     Ok(o)
 }
 
+/// Steps between two progress lines.
+const PROGRESS_STEPS: u64 = 2000;
+
+/// How many inside-the-steel sightings per run are printed with their position and face.
+const MAX_NAMED_SIGHTINGS: u64 = 20;
+
+/// Prints one inside-the-steel sighting: particle set and index, time [s], body-frame
+/// position [mm], speed [m/s], the nearest triangle with its depth below it [mm] and its edge
+/// lengths [mm] (the guard's sample patches depend on the triangle's shape).
+fn report_inside(
+    mesh: &grit_mesh::SurfaceMesh,
+    set: usize,
+    index: usize,
+    time: f64,
+    q: DVec3,
+    v: DVec3,
+) {
+    let kind = ["fluid", "grain"][set.min(1)];
+    let face = mesh.closest_within(q, 0.05).map(|h| {
+        let c = mesh.triangle_corners(h.triangle);
+        let e = [
+            (c[1] - c[0]).length(),
+            (c[2] - c[1]).length(),
+            (c[0] - c[2]).length(),
+        ];
+        format!(
+            "triangle {} at depth {:.3} mm, edges {:.2} / {:.2} / {:.2} mm, normal {:.3}",
+            h.triangle,
+            h.distance * 1e3,
+            e[0] * 1e3,
+            e[1] * 1e3,
+            e[2] * 1e3,
+            h.normal
+        )
+    });
+    println!(
+        "inside the steel: {kind} {index} at t = {:.4} ms, x = {:.3} mm, |v| = {:.3} m/s, {}",
+        time * 1e3,
+        q * 1e3,
+        v.length(),
+        face.unwrap_or_else(|| "no triangle within 50 mm".to_string())
+    );
+}
+
+/// `--trace-entries`: every step, each fluid particle (by id) that lies inside the steel of
+/// `body` and did not at the previous step is counted in `entries` and (the first
+/// [`MAX_NAMED_SIGHTINGS`]) printed with its previous and present body-frame position [mm]
+/// and the triangles nearest to both: the crossing the no-penetration guard missed.
+fn trace_entries(
+    body: &grit_couple::world::BodyState,
+    ids: &[u64],
+    pos: &[DVec3],
+    vel: &[DVec3],
+    time: f64,
+    seen: &mut std::collections::HashMap<u64, (DVec3, bool)>,
+    entries: &mut u64,
+) {
+    let mesh = &body.body.mesh;
+    let mut now = std::collections::HashMap::with_capacity(ids.len());
+    for ((&id, p), v) in ids.iter().zip(pos).zip(vel) {
+        let q = body.body.to_body(*p);
+        let inside = mesh.contains(q);
+        if let Some(&(q0, was_inside)) = seen.get(&id)
+            && inside
+            && !was_inside
+        {
+            *entries += 1;
+            if *entries <= MAX_NAMED_SIGHTINGS {
+                let tri = |x: DVec3| {
+                    mesh.closest_within(x, 0.05)
+                        .map(|h| (h.triangle, h.distance * 1e3))
+                };
+                println!(
+                    "entry: fluid id {id} at t = {:.5} ms from {:.4} to {:.4} mm (|v| = {:.3} m/s), nearest triangle before {:?}, after {:?} (id, mm)",
+                    time * 1e3,
+                    q0 * 1e3,
+                    q * 1e3,
+                    v.length(),
+                    tri(q0),
+                    tri(q)
+                );
+            }
+        }
+        now.insert(id, (q, inside));
+    }
+    *seen = now;
+}
+
 /// Zone distance of the wear-location table, over the jet diameter [-].
 const ZONE_DISTANCE_OVER_JET: f64 = 0.3;
 
@@ -140,9 +231,9 @@ const ZONE_DISTANCE_OVER_JET: f64 = 0.3;
 fn run_one(
     label: &str,
     path: &Path,
-    end_time: f64,
-    out: &Path,
+    o: &Options,
 ) -> Result<(ResolutionRow, Option<Vec<ZoneShares>>), String> {
+    let (end_time, out) = (o.end_time, o.out.as_path());
     let mut loaded = grit::scene_file::load(path).map_err(|e| e.to_string())?;
     loaded.scene.end_time = end_time;
     let scene = &loaded.scene;
@@ -165,6 +256,10 @@ fn run_one(
     // Inside-the-steel sightings of [fluid, grains].
     let mut inside_by_set = [0u64; 2];
     let mut error: Option<String> = None;
+    // --trace-entries: fluid id -> (body-frame position, inside) per body at the last step.
+    let mut last: Vec<std::collections::HashMap<u64, (DVec3, bool)>> =
+        vec![Default::default(); buckets.len()];
+    let mut entries = 0u64;
     let cpu0 = cpu_seconds();
     let t0 = Instant::now();
     world
@@ -173,6 +268,20 @@ fn run_one(
             let n = (s.fluid_count + s.grain_count) as u64;
             particles = particles.max(n);
             particle_steps += n as f64;
+            // A progress line every PROGRESS_STEPS steps (long runs: how far they got, clean).
+            if s.step % PROGRESS_STEPS == 0 {
+                println!(
+                    "progress: {label} t = {:.4} ms, step {}, {} fluid + {} grains, inside-the-steel sightings {}, behind {}, non-finite {}, CPU {:.0} s",
+                    s.time * 1e3,
+                    s.step,
+                    s.fluid_count,
+                    s.grain_count,
+                    through[0],
+                    through[1],
+                    error.is_some(),
+                    cpu_seconds() - cpu0
+                );
+            }
             let sets = [
                 w.fluid().map(|f| (&f.position, &f.velocity)),
                 w.grains().map(|g| (&g.position, &g.velocity)),
@@ -185,6 +294,12 @@ fn run_one(
                 for (i, (p, v)) in pos.iter().zip(vel.iter()).enumerate() {
                     if !(p.is_finite() && v.is_finite()) && error.is_none() {
                         error = Some(format!("particle {i} not finite at t = {:.4e} s", s.time));
+                    }
+                }
+                if o.trace_entries && set == 0 {
+                    let ids = w.fluid().map(|f| f.id.as_slice()).unwrap_or(&[]);
+                    for (b, seen) in w.bodies().iter().zip(last.iter_mut()) {
+                        trace_entries(b, ids, pos, vel, s.time, seen, &mut entries);
                     }
                 }
                 for (b, params) in w.bodies().iter().zip(&buckets) {
@@ -201,10 +316,18 @@ fn run_one(
                     }
                     // Inside the steel: the full containment test every 20 steps (a ray cast).
                     if s.step % 20 == 0 {
-                        let n = pos
-                            .iter()
-                            .filter(|p| b.body.mesh.contains(b.body.to_body(**p)))
-                            .count() as u64;
+                        let mut n = 0u64;
+                        for (i, (p, v)) in pos.iter().zip(vel.iter()).enumerate() {
+                            let q = b.body.to_body(*p);
+                            if !b.body.mesh.contains(q) {
+                                continue;
+                            }
+                            n += 1;
+                            // Name the first sightings: where, how fast, which face.
+                            if through[0] + n <= MAX_NAMED_SIGHTINGS {
+                                report_inside(&b.body.mesh, set, i, s.time, q, *v);
+                            }
+                        }
                         through[0] += n;
                         inside_by_set[set] += n;
                     }
@@ -218,6 +341,9 @@ fn run_one(
         "{label}: through-bucket sightings: {} inside the steel ({} fluid, {} grains), {} behind the back wall",
         through[0], inside_by_set[0], inside_by_set[1], through[1]
     );
+    if o.trace_entries {
+        println!("{label}: {entries} fluid entries into the steel (every step)");
+    }
     if let Some(e) = error {
         return Err(e);
     }
@@ -309,7 +435,7 @@ fn main() -> Result<(), String> {
     let mut zones = Vec::new();
     let mut jet = f64::NAN;
     for (label, path) in &o.scenes {
-        let (row, z) = pool.install(|| run_one(label, path, o.end_time, &o.out))?;
+        let (row, z) = pool.install(|| run_one(label, path, &o))?;
         if let Some(z) = z {
             zones.push((row.scene.clone(), z));
         }
