@@ -7,23 +7,28 @@
 //! surface point contributes, and none whose segment to it crosses a thin wall
 //! (`wall_occlusion.rs`), so a wall thinner than the kernel support transmits nothing.
 //!
-//! Wet fraction (the free surface along a wall): a boundary particle stands in for the fluid
-//! at its mirror point `x_m = x_w + 2 depth n` (the ghost-particle picture of Colagrossi &
-//! Landrini 2003, J. Comput. Phys. 191:448). Above a free surface that mirror point is air, so
-//! the particle must not act as fluid there; Adami's extrapolation instead gives it the
+//! Wet fraction (the free surface along a wall): a boundary particle continues the fluid that
+//! lies beside its surface point (the ghost-particle picture of Colagrossi & Landrini 2003,
+//! J. Comput. Phys. 191:448, with the whole column of layers behind a wetted surface point
+//! filled, as Adami's method does). Above a free surface that runs into a wall the fluid
+//! beside it is air, so the particle must not act as fluid there; Adami's extrapolation instead gives it the
 //! hydrostatic pressure continued upwards, negative (down to `-rho g 1.5 dx` in a tank at
 //! rest), and the full mass, which pulled the fluid along the wall at the contact line (issue
 //! #5: the fastest particle of a resting tank sat at a vertical edge under the surface and sped
 //! up; clamping the pressure at zero left the particle's mass pushing the fluid away and made it
 //! worse). The extrapolation therefore weights each particle by the wet fraction
-//! `phi = clamp(2 r - 1/2, 0, 1)` of its mirror point, with `r = S_f / (1 - S_b)` the fluid
-//! share of the fluid-side kernel there: `S_f = sum_f V_f W(x_m - x_f)` over the wet-side fluid
-//! and `S_b = sum_b V_b W(x_m - x_b)` over the particles of the same wall set (geometry only).
+//! `phi = clamp(4 r - 1, 0, 1)` of the point `x_s = x_w + (depth + dx/2) n` (the first fluid
+//! row beside its surface point, dx the wall spacing), with `r = S_f / (1 - S_b)` the fluid
+//! share of the fluid-side kernel there: `S_f = sum_f V_f W(x_s - x_f)` over the wet-side fluid
+//! and `S_b = sum_b V_b W(x_s - x_b)` over the particles of the same wall set (geometry only).
 //! On a lattice under a flat surface (Wendland C2, h = 1.5 dx) r is 0.753 at the top fluid row,
-//! 0.500 on the surface and 0.250 one row above it, so the mirror of the top row counts fully
-//! and the first row above the surface not at all; `r >= 0.75` (submerged, also at edges and
-//! corners where the wall sum fills the rest of the kernel) leaves Adami's state untouched, and
-//! where `1 - S_b` is small (no fluid-side room at the mirror point) the particle counts fully.
+//! 0.500 on the surface and 0.250 one row above it, and 0.50 inside a sheet one particle thick,
+//! so a wall particle beside the top row or beside a thin sheet counts fully and one beside the
+//! first row above the surface not at all; `r >= 0.5` (submerged, also at edges and corners
+//! where the wall sum fills the rest of the kernel) leaves Adami's state untouched, and where
+//! `1 - S_b` is small (no fluid-side room there) the particle counts fully. (Taking the mirror
+//! point `x_w + 2 depth n` instead, with `clamp(2 r - 1/2)`, also cured the tank but weakened
+//! the floor under thin sheets: the deeper layers' mirror points lie above a sheet.)
 //! The weight enters through the stored state: `rho_w = phi rho_eos(p)` and
 //! `p_w = phi^2 p`, so the wall particle's mass `rho_w V_w` and each pair's pressure term
 //! `m_w (p_i / rho_i^2 + p_w / rho_w^2)` and density rate `m_w v . grad W` are the submerged
@@ -54,9 +59,10 @@ pub(crate) struct FluidView<'a> {
     pub phase: &'a [u8],
 }
 
-/// Wet fraction `phi = clamp(2 r - 1/2, 0, 1)` (floored at [`MIN_WET_FRACTION`]) from the fluid
-/// kernel sum `s_fluid` and the boundary kernel sum `s_wall` at a boundary particle's mirror
-/// point (both dimensionless Shepard sums); see the module documentation.
+/// Wet fraction `phi = clamp(4 r - 1, 0, 1)` (floored at [`MIN_WET_FRACTION`]), `r = s_fluid /
+/// (1 - s_wall)`, from the fluid kernel sum `s_fluid` and the boundary kernel sum `s_wall` at
+/// the point beside a boundary particle's surface point (both dimensionless Shepard sums); see
+/// the module documentation.
 pub fn wet_fraction(s_fluid: f64, s_wall: f64) -> f64 {
     let room = 1.0 - s_wall;
     // No fluid-side room at the mirror point (a concave corner, thin or odd geometry): keep
@@ -65,7 +71,7 @@ pub fn wet_fraction(s_fluid: f64, s_wall: f64) -> f64 {
         return 1.0;
     }
     let r = s_fluid / room;
-    (2.0 * r - 0.5).clamp(MIN_WET_FRACTION, 1.0)
+    (4.0 * r - 1.0).clamp(MIN_WET_FRACTION, 1.0)
 }
 
 /// Updates `pressure`, `density`, `ghost_velocity` and `ghost_phase` of an Adami wall set;
@@ -83,6 +89,7 @@ pub(crate) fn extrapolate_wall_state(
     occlusion: &Occlusion,
 ) {
     let support = kernel.support();
+    let spacing = wall.spacing;
     let n = wall.len();
     let (pos, nrm, depth, vel, acc, vol) = (
         &wall.position,
@@ -124,9 +131,9 @@ pub(crate) fn extrapolate_wall_state(
                 let rho0 = phases[0].rest_density;
                 return (0.0, rho0, vel[w], 0u8);
             }
-            // Wet fraction of the mirror point. The wet-side test is the one of this
+            // Wet fraction beside the surface point. The wet-side test is the one of this
             // particle (relative to x_w: x_f - x_w = (x_m - x_w) - d_m).
-            let xm = xw + 2.0 * depth[w] * nrm[w];
+            let xm = xw + (depth[w] + 0.5 * spacing) * nrm[w];
             let mut s_fluid = 0.0;
             grid.for_each_within(fluid.position, xm, support, |f, dm, r2| {
                 let d = dm - (xm - xw);
@@ -182,14 +189,18 @@ mod tests {
 
     #[test]
     fn wet_fraction_is_one_below_the_surface_and_zero_one_row_above() {
-        // Mirror point against a flat vertical wall: the fluid-side room of the kernel is
-        // 1 - S_b; cut by a horizontal free surface its fluid share is the half-space sum.
-        // The top fluid row (dx/2 under the surface) counts fully, the row dx/2 above it not,
-        // the surface itself half (lattice sums, tolerance 0.02).
+        // Point beside a flat vertical wall: the fluid-side room of the kernel is 1 - S_b; cut
+        // by a horizontal free surface its fluid share is the half-space sum. The top fluid
+        // row (dx/2 under the surface) and the surface count fully, the row dx/2 above it not,
+        // the point a quarter spacing above the surface partly (lattice sums, tolerance 0.02).
         let phi = |z: f64| wet_fraction(0.5 * half_space_sum(z), 0.5);
-        assert!((phi(-0.5) - 1.0).abs() < 0.02, "{}", phi(-0.5));
-        assert!((phi(0.0) - 0.5).abs() < 0.02, "{}", phi(0.0));
+        assert_eq!(phi(-0.5), 1.0);
+        assert!((phi(0.0) - 1.0).abs() < 0.02, "{}", phi(0.0));
         assert!(phi(0.5) < 0.02, "{}", phi(0.5));
+        assert!(phi(0.25) > 0.1 && phi(0.25) < 0.9, "{}", phi(0.25));
+        // Inside a sheet one particle thick (the single lattice plane): counts fully.
+        let sheet = half_space_sum(-0.5) - half_space_sum(0.5);
+        assert!(wet_fraction(0.5 * sheet, 0.5) > 0.98, "{sheet}");
         assert_eq!(phi(-2.0), 1.0);
         assert_eq!(phi(2.0), MIN_WET_FRACTION);
         // No fluid-side room: the particle counts fully.
