@@ -186,6 +186,21 @@ impl CellGrid {
         &self,
         q: DVec3,
         radius: f64,
+        f: F,
+    ) {
+        self.for_each_slot_from(q, radius, 0, f);
+    }
+
+    /// Like [`CellGrid::for_each_slot_within`], visiting only the slots `first..` (cells whose
+    /// slots all lie below `first` are skipped without a distance test): with `first = k + 1`
+    /// a query from the particle in slot k sees each pair once, in the same order as the
+    /// full query (a half stencil in cell order).
+    #[inline]
+    pub fn for_each_slot_from<F: FnMut(usize, usize, DVec3, f64)>(
+        &self,
+        q: DVec3,
+        radius: f64,
+        first: usize,
         mut f: F,
     ) {
         if self.sorted.is_empty() {
@@ -246,7 +261,10 @@ impl CellGrid {
                 for ix in 0..counts[0] {
                     let c = row + ranges[0][ix];
                     let qs = q + DVec3::new(shifts[0][ix], shifts[1][iy], shifts[2][iz]);
-                    let (s, e) = (self.start[c] as usize, self.start[c + 1] as usize);
+                    let (s, e) = (
+                        (self.start[c] as usize).max(first),
+                        self.start[c + 1] as usize,
+                    );
                     for k in s..e {
                         let d = qs - self.sorted_pos[k];
                         let r2 = d.length_squared();

@@ -15,7 +15,6 @@ use crate::settings::{DensityDiffusion, DensityMethod};
 use crate::wall::{Slip, WallModel, WallSet};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
-use rayon::prelude::*;
 
 /// Constants of a phase used in the pair loop.
 #[derive(Debug, Clone, Copy)]
@@ -81,8 +80,6 @@ pub(crate) struct PairContext<'a> {
     /// [`PairData`] of the fluid in the grid's cell order (slot k is particle
     /// `grid.cell_order()[k]`).
     pub packed: &'a [PairData],
-    /// [`PairData`] of the fluid in index order.
-    pub own: &'a [PairData],
     /// Whether every particle has phase 0 of a single-phase setting (skips per-pair phase
     /// lookups).
     pub single_phase: bool,
@@ -107,9 +104,13 @@ impl PairContext<'_> {
     /// with the per-pair divisions replaced by the reciprocals in [`PairData`] and one
     /// `1/(r^2 + 0.01 h^2)` shared by the artificial viscosity (Monaghan 1992), the laminar
     /// term (Morris 1997) and the density diffusion (Molteni-Colagrossi / Fourtakas).
+    ///
+    /// With `BOTH`, the same pair's contribution to j (the terms j's own gather would add,
+    /// operation for operation: `grad_j W = -grad_i W`, `v_ji = -v_ij`, and every symmetric
+    /// factor in the same order, so each term has the same bits) is added to `out_j`.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn fluid_pair(
+    pub(crate) fn fluid_pair<const BOTH: bool>(
         &self,
         i: usize,
         j: usize,
@@ -119,13 +120,19 @@ impl PairContext<'_> {
         d: DVec3,
         r2: f64,
         out: &mut Rates,
+        out_j: &mut Rates,
     ) {
         let r = r2.sqrt();
         let grad = self.kernel.gradient(d, r);
         let v_ij = me.velocity - pj.velocity;
         let m_j = pj.mass;
+        let m_i = me.mass;
         let vdg = v_ij.dot(grad);
         out.density_rate += m_j * vdg;
+        if BOTH {
+            // (-v_ij) . (-grad) has the bits of v_ij . grad.
+            out_j.density_rate += m_i * vdg;
+        }
         let (cj, same_phase) = if self.single_phase {
             (ci, true)
         } else {
@@ -143,27 +150,56 @@ impl PairContext<'_> {
         } else {
             0.0
         };
+        // The sum of j's pressures and viscosity term is the same for i and j (commutative
+        // first addition), so one `pterm` serves both sides.
         let pterm = me.p_over_rho2 + pj.p_over_rho2 + visc;
         out.acceleration -= grad * (m_j * pterm);
         out.energy_rate += 0.5 * m_j * pterm * vdg;
+        if BOTH {
+            // a_j -= grad_j (m_i pterm) with grad_j = -grad.
+            out_j.acceleration += grad * (m_i * pterm);
+            out_j.energy_rate += 0.5 * m_i * pterm * vdg;
+        }
         let r_dot_grad = d.dot(grad);
         if ci.mu > 0.0 || cj.mu > 0.0 {
             // Morris et al. (1997) eq. (8).
             out.acceleration += v_ij
                 * (m_j * (ci.mu + cj.mu) * me.inv_density * pj.inv_density * r_dot_grad * inv_r2e);
+            if BOTH {
+                // v_ji = -v_ij.
+                out_j.acceleration -= v_ij
+                    * (m_i
+                        * (cj.mu + ci.mu)
+                        * pj.inv_density
+                        * me.inv_density
+                        * r_dot_grad
+                        * inv_r2e);
+            }
         }
         if self.density_method == DensityMethod::Continuity && same_phase {
             let v_j = m_j * pj.inv_density;
+            let v_i = m_i * me.inv_density;
             let (rho_i, rho_j) = (me.density, pj.density);
             match self.diffusion {
                 DensityDiffusion::None => {}
                 DensityDiffusion::MolteniColagrossi { delta } => {
                     out.density_rate +=
                         delta * h * ci.c0 * 2.0 * (rho_j - rho_i) * (-r_dot_grad) * inv_r2e * v_j;
+                    if BOTH {
+                        out_j.density_rate += delta
+                            * h
+                            * cj.c0
+                            * 2.0
+                            * (rho_i - rho_j)
+                            * (-r_dot_grad)
+                            * inv_r2e
+                            * v_i;
+                    }
                 }
                 DensityDiffusion::Fourtakas { delta } => {
                     // Hydrostatic part rho^H_j - rho^H_i = -rho_0 g . r_ij / c_0^2.
-                    let hydro = -ci.rho0 * self.gravity.dot(d) / (ci.c0 * ci.c0);
+                    let g_dot_d = self.gravity.dot(d);
+                    let hydro = -ci.rho0 * g_dot_d / (ci.c0 * ci.c0);
                     out.density_rate += delta
                         * h
                         * ci.c0
@@ -172,8 +208,43 @@ impl PairContext<'_> {
                         * (-r_dot_grad)
                         * inv_r2e
                         * v_j;
+                    if BOTH {
+                        // g . r_ji = -(g . r_ij) exactly.
+                        let hydro_j = -cj.rho0 * (-g_dot_d) / (cj.c0 * cj.c0);
+                        out_j.density_rate += delta
+                            * h
+                            * cj.c0
+                            * 2.0
+                            * (rho_i - rho_j - hydro_j)
+                            * (-r_dot_grad)
+                            * inv_r2e
+                            * v_i;
+                    }
                 }
                 DensityDiffusion::Antuono { .. } => {
+                    let grad_sum = if self.density_gradient.is_empty() {
+                        DVec3::ZERO
+                    } else {
+                        self.density_gradient[i] + self.density_gradient[j]
+                    };
+                    if BOTH {
+                        out_j.density_rate += diffusion_rate(
+                            self.diffusion,
+                            rho_j,
+                            rho_i,
+                            v_i,
+                            -d,
+                            r2,
+                            r_dot_grad,
+                            h,
+                            self.eta2,
+                            cj.c0,
+                            cj.rho0,
+                            self.gravity,
+                            grad_sum,
+                            -grad,
+                        );
+                    }
                     out.density_rate += diffusion_rate(
                         self.diffusion,
                         rho_i,
@@ -187,11 +258,7 @@ impl PairContext<'_> {
                         ci.c0,
                         ci.rho0,
                         self.gravity,
-                        if self.density_gradient.is_empty() {
-                            DVec3::ZERO
-                        } else {
-                            self.density_gradient[i] + self.density_gradient[j]
-                        },
+                        grad_sum,
                         grad,
                     );
                 }
@@ -266,16 +333,35 @@ impl PairContext<'_> {
         out
     }
 
-    /// All rates of particle i.
+    /// All rates of particle i by a full gather over its neighbours (the reference the
+    /// pair-once pass of `pair_once.rs` is tested against).
+    #[cfg(test)]
     pub(crate) fn rates(&self, i: usize) -> Rates {
         let mut out = Rates::default();
         let xi = self.position[i];
         let support = self.kernel.support();
-        let me = self.own[i];
+        let me = PairData::of(
+            self.velocity[i],
+            self.density[i],
+            self.pressure[i],
+            self.mass[i],
+            self.sound[i],
+        );
         let ci = &self.phases[self.phase[i] as usize];
         self.grid.for_each_slot_within(xi, support, |k, j, d, r2| {
             if j != i && r2 > 0.0 && !self.occlusion.blocks_fluid(i, j, d) {
-                self.fluid_pair(i, j, &me, &self.packed[k], ci, d, r2, &mut out);
+                let mut unused = Rates::default();
+                self.fluid_pair::<false>(
+                    i,
+                    j,
+                    &me,
+                    &self.packed[k],
+                    ci,
+                    d,
+                    r2,
+                    &mut out,
+                    &mut unused,
+                );
                 out.neighbours += 1;
             }
         });
@@ -352,8 +438,10 @@ impl PairContext<'_> {
     }
 
     /// Force of the fluid on each particle of wall set `s` (N), gathered over fluid neighbours
-    /// in the grid's fixed order.
+    /// in the grid's fixed order (the reference the pair-once pass is tested against).
+    #[cfg(test)]
     pub(crate) fn wall_forces(&self, s: usize) -> Vec<DVec3> {
+        use rayon::prelude::*;
         let wall = &self.walls[s];
         let support = self.kernel.support();
         (0..wall.len())

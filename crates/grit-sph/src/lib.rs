@@ -58,6 +58,7 @@ pub mod monaghan_kajtar;
 pub mod monaghan_viscosity;
 pub mod morris_viscosity;
 mod moving_wall_guard;
+mod pair_once;
 mod particle_shifting;
 pub mod phase;
 pub mod settings;

@@ -115,12 +115,13 @@ pub struct SphSolver {
     half_density: Vec<f64>,
     half_energy: Vec<f64>,
     last_interactions: usize,
-    /// Pair-loop data in index order and in the fluid grid's cell order.
-    own: Vec<PairData>,
     /// Wall positions each wall grid was built from (a grid is rebuilt only when they change).
     wall_grid_source: Vec<Vec<DVec3>>,
+    /// Pair-loop data in the fluid grid's cell order.
     packed: Vec<PairData>,
     occlusion: crate::wall_occlusion::Occlusion,
+    /// Per-chunk buffers of the pair-once pass.
+    pair_scratch: crate::pair_once::PairOnceScratch,
 }
 
 impl SphSolver {
@@ -225,10 +226,10 @@ impl SphSolver {
             half_density: Vec::new(),
             half_energy: Vec::new(),
             last_interactions: 0,
-            own: Vec::new(),
             wall_grid_source: Vec::new(),
             packed: Vec::new(),
             occlusion: Default::default(),
+            pair_scratch: Default::default(),
         })
     }
 
@@ -523,15 +524,17 @@ impl SphSolver {
         }
         let t2 = Instant::now();
         t.eos_and_walls = (t2 - t1).as_secs_f64();
+        // One pass evaluates each fluid pair and each wall pair once (pair_once.rs); its
+        // wall-particle forces come out with it, so the wall-force phase below only books them.
+        let mut scratch = std::mem::take(&mut self.pair_scratch);
         let ctx = self.context(fluid, walls);
-        let rates: Vec<_> = (0..fluid.len())
-            .into_par_iter()
-            .with_min_len(256)
-            .map(|i| ctx.rates(i))
-            .collect();
+        let crate::pair_once::PassOutput {
+            rates,
+            wall_forces: forces,
+        } = crate::pair_once::evaluate(&ctx, &mut scratch);
+        self.pair_scratch = scratch;
         let t3 = Instant::now();
         t.forces = (t3 - t2).as_secs_f64();
-        let forces: Vec<Vec<DVec3>> = (0..walls.len()).map(|s| ctx.wall_forces(s)).collect();
         for (k, r) in rates.iter().enumerate() {
             fluid.acceleration[k] = r.acceleration;
             fluid.density_rate[k] = if self.settings.density == DensityMethod::Summation {
@@ -568,26 +571,26 @@ impl SphSolver {
         Ok(t)
     }
 
-    /// Copies the pair-loop data of every particle into index order (`own`) and into the fluid
-    /// grid's cell order (`packed`).
+    /// Copies the pair-loop data of every particle into the fluid grid's cell order
+    /// (`packed`).
     fn pack_pair_data(&mut self, fluid: &Fluid) {
+        let sound = &self.sound;
         let one = |j: usize| {
             PairData::of(
                 fluid.velocity[j],
                 fluid.density[j],
                 fluid.pressure[j],
                 fluid.mass[j],
-                self.sound[j],
+                sound[j],
             )
         };
-        let own: Vec<PairData> = (0..fluid.len()).map(one).collect();
         self.packed.clear();
         self.packed
-            .extend(self.grid.cell_order().iter().map(|&j| own[j as usize]));
-        self.own = own;
+            .extend(self.grid.cell_order().iter().map(|&j| one(j as usize)));
     }
 
-    fn context<'a>(&'a self, fluid: &'a Fluid, walls: &'a [WallSet]) -> PairContext<'a> {
+    /// Everything the pair loops read, borrowed from the solver, the fluid and the walls.
+    pub(crate) fn context<'a>(&'a self, fluid: &'a Fluid, walls: &'a [WallSet]) -> PairContext<'a> {
         PairContext {
             kernel: self.kernel,
             eta2: 0.01 * self.kernel.h * self.kernel.h,
@@ -606,7 +609,6 @@ impl SphSolver {
             density_gradient: &self.density_gradient,
             grid: &self.grid,
             packed: &self.packed,
-            own: &self.own,
             single_phase: self.consts.len() == 1,
             walls,
             wall_grids: &self.wall_grids,
