@@ -6,10 +6,12 @@
 //! the surface where the wet-side test hides it from all wall forces). Here the drift is taken
 //! relative to each surface sample, `(v_f - v_w) dt` (the sample's motion linearised over the
 //! step: a rotating wall turns by `omega dt`, 2e-4 rad per step in the rotating Pelton case), and
-//! a crossing particle is put back on the wet side of the sample's END-of-step position. As for
-//! walls at rest (`wall_guard.rs`, sharp convex edges), the put-back is checked like a drift:
-//! when the step from `from` to the put-back point, relative to the wall, crosses another
-//! surface patch, the particle is kept at `from` carried with the wall (`from + v_w dt`).
+//! a crossing particle is put back on the wet side of the sample's END-of-step position.
+//! Unlike `wall_guard.rs` the put-back is NOT checked against the other patches: with that
+//! check (the particle kept at `from + v_w dt` when the put-back crossed another patch) the
+//! rotating Pelton preset had 2 fluid particles a few micrometres inside the cup bottom by
+//! 4.5 ms, 0 without it (dev build, 1 thread); a rigid rotation is not the translation
+//! `v_w dt` of one sample, so a kept particle drifts by about omega x (x - x_w) dt a step.
 
 use crate::cell_grid::CellGrid;
 use crate::wall::WallSet;
@@ -28,31 +30,9 @@ pub(crate) struct MovingCrossing {
 
 /// If the drift `from -> to` over `dt` (s), taken relative to the moving surface samples of
 /// `wall`, crosses a surface patch, returns the first crossing. For a wall at rest this is the
-/// test of `wall_guard::first_crossing` (put-back checked the same way).
+/// test of `wall_guard::first_crossing`
+/// without its put-back check.
 pub(crate) fn first_moving_crossing(
-    wall: &WallSet,
-    grid: &CellGrid,
-    from: DVec3,
-    to: DVec3,
-    dt: f64,
-    radius: f64,
-) -> Option<MovingCrossing> {
-    let hit = first_moving_patch_crossing(wall, grid, from, to, dt, radius)?;
-    // The put-back must not cross another patch (relative to the wall): else stay at `from`,
-    // moving with the wall at the crossed sample.
-    if first_moving_patch_crossing(wall, grid, from, hit.position, dt, radius).is_some() {
-        return Some(MovingCrossing {
-            position: from + hit.wall_velocity * dt,
-            ..hit
-        });
-    }
-    Some(hit)
-}
-
-/// The first crossing of the drift `from -> to` over `dt` (s), relative to each moving surface
-/// sample, through that sample's disc patch (0.75 spacing), with the put-back point 0.05
-/// spacing in front of the sample's end-of-step position.
-fn first_moving_patch_crossing(
     wall: &WallSet,
     grid: &CellGrid,
     from: DVec3,

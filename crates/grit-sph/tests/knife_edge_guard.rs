@@ -15,7 +15,8 @@
 //! side wall S is the plane z = 0 (normal +z, steel below), the cup triangle T1 = (P, R2, R)
 //! and its neighbour T2 = (P, Q, R2) meet S along the y axis. Expected: after the guard acts
 //! the particle is still on the wet side of S (z > 0), exactly (no tolerance: a geometric
-//! test), for a wall at rest and for a moving wall (the moving-wall guard's path).
+//! test), for a wall at rest (`wall_guard.rs`; the moving-wall guard does not check its
+//! put-back, see `moving_wall_guard.rs`).
 
 use glam::DVec3;
 use grit_sph::*;
@@ -38,14 +39,9 @@ fn water() -> FluidPhase {
 
 /// Runs one step of a lone particle that starts `gap` (in dx) on the wet side of T1's plane
 /// at the point `on_plane` (in dx, on T1's extended plane, above S) and drifts into that
-/// plane at `speed` (m/s). The walls move at `wall_velocity` (m/s; zero: the walls at rest).
+/// plane at `speed` (m/s); the walls are at rest.
 /// Returns the particle's end position (in dx), T1's unit normal and the guard count.
-fn corner_step(
-    on_plane: DVec3,
-    gap: f64,
-    speed: f64,
-    wall_velocity: DVec3,
-) -> (DVec3, DVec3, usize) {
+fn corner_step(on_plane: DVec3, gap: f64, speed: f64) -> (DVec3, DVec3, usize) {
     let dx = 1e-3;
     let domain = Domain {
         min: DVec3::splat(-0.01),
@@ -80,14 +76,11 @@ fn corner_step(
     // wall force, so the test sees the guard alone.
     let model = WallModel::MonaghanKajtar { strength: 1e-30 };
     let mut walls = vec![WallSet::from_triangles(&v, &tri, dx, 1, model).unwrap()];
-    for w in walls[0].velocity.iter_mut() {
-        *w = wall_velocity;
-    }
     let n1 = (r2 - p).cross(r - p).normalize();
     let mut fluid = Fluid::new();
     let m = solver.particle_mass(0);
     let x0 = (on_plane + n1 * gap) * dx;
-    fluid.push(x0, -n1 * speed + wall_velocity, 1000.0, m, 0);
+    fluid.push(x0, -n1 * speed, 1000.0, m, 0);
     let (dt, _) = solver.stable_dt(&fluid);
     assert!(
         speed * dt > gap * dx,
@@ -107,7 +100,7 @@ fn on_t1_plane(n1: DVec3, y: f64, z: f64) -> DVec3 {
 #[test]
 fn put_back_at_a_knife_edge_stays_out_of_the_steel() {
     // T1's unit normal from the same vertices (checked against the bucket's triangle 1022).
-    let (_, n1, _) = corner_step(DVec3::new(0.0, 0.6, 1.0), 0.001, 1.0, DVec3::ZERO);
+    let (_, n1, _) = corner_step(DVec3::new(0.0, 0.6, 1.0), 0.001, 1.0);
     assert!(
         (n1 - DVec3::new(-0.683, 0.290, -0.670)).length() < 2e-3,
         "T1 normal {n1}"
@@ -118,15 +111,13 @@ fn put_back_at_a_knife_edge_stays_out_of_the_steel() {
     for (y, z) in [(0.6, 0.015), (0.8, 0.027), (0.5, 0.01), (0.7, 0.04)] {
         let c = on_t1_plane(n1, y, z);
         assert!(c.x > 0.0 && c.x < 3.0, "above S: {c}");
-        for wall_velocity in [DVec3::ZERO, DVec3::new(0.0, 1e-3, 0.0)] {
-            // Driven slowly: 1 m/s = 0.01 of the sound speed, 0.001 dx from the plane.
-            let (x, _, g) = corner_step(c, 0.001, 1.0, wall_velocity);
-            guarded += g;
-            assert!(
-                x.z > 0.0,
-                "put back through the side wall into the steel: crossing {c} dx, end {x} dx, wall velocity {wall_velocity} m/s"
-            );
-        }
+        // Driven slowly: 1 m/s = 0.01 of the sound speed, 0.001 dx from the plane.
+        let (x, _, g) = corner_step(c, 0.001, 1.0);
+        guarded += g;
+        assert!(
+            x.z > 0.0,
+            "put back through the side wall into the steel: crossing {c} dx, end {x} dx"
+        );
     }
     // The guard did act (else the test would test nothing): T1's patch caught the crossings.
     assert!(guarded >= 4, "guard stops: {guarded}");
