@@ -11,7 +11,8 @@
 //! viscous stress for air-like phases.
 //! The [`SphSolver`] holds only settings and scratch memory; every step takes the fluid and the
 //! walls it touches, so a coupling layer owns the state. Results do not depend on the number of
-//! rayon threads (per-particle gathers in a fixed neighbour order).
+//! rayon threads (gathers in a fixed neighbour order; the force pass evaluates each pair once
+//! and adds both sides in a fixed cell order, `pair_once.rs`).
 //!
 //! Why Adami boundary particles: they give the wall the fluid's own pressure (with the
 //! hydrostatic correction), so kernel sums near the wall are complete and hydrostatic, shear
