@@ -26,7 +26,11 @@
 //! so a wall particle beside the top row or beside a thin sheet counts fully and one beside the
 //! first row above the surface not at all; `r >= 0.5` (submerged, also at edges and corners
 //! where the wall sum fills the rest of the kernel) leaves Adami's state untouched, and where
-//! `1 - S_b` is small (no fluid-side room there) the particle counts fully. (Taking the mirror
+//! `1 - S_b` is small (no fluid-side room there) the particle counts fully. The weight applies
+//! only to particles above their fluid (negative hydrostatic term `(g - a_w) . sum_f rho_f r_wf
+//! W_wf`, the sign that gives them negative pressure): a floor ahead of a surge front or under
+//! a sheet keeps Adami's state (weighting those too delayed the SPHERIC-2 dam-break front by
+//! 23 ms and raised the jet-on-plate guard stops from 6 to 236). (Taking the mirror
 //! point `x_w + 2 depth n` instead, with `clamp(2 r - 1/2)`, also cured the tank but weakened
 //! the floor under thin sheets: the deeper layers' mirror points lie above a sheet.)
 //! The weight enters through the stored state: `rho_w = phi rho_eos(p)` and
@@ -145,9 +149,16 @@ pub(crate) fn extrapolate_wall_state(
             wall_grid.for_each_within(pos, xm, support, |b, _, r2| {
                 s_wall += vol[b] * kernel.value(r2.sqrt());
             });
-            let phi = wet_fraction(s_fluid, s_wall);
             let ph = best_phase as usize;
-            let mut p = (sp + (gravity - acc[w]).dot(srr)) / sw;
+            let hydro = (gravity - acc[w]).dot(srr);
+            // Only a particle above its fluid (negative hydrostatic term) can stand beside air
+            // over a free surface; below or level with it Adami's state is kept.
+            let phi = if hydro < 0.0 {
+                wet_fraction(s_fluid, s_wall)
+            } else {
+                1.0
+            };
+            let mut p = (sp + hydro) / sw;
             if let Some(floor) = phases[ph].pressure_floor {
                 p = p.max(floor);
             }
