@@ -14,7 +14,7 @@ use crate::error::{ConfigError, InstabilityCause, Limit, SphError, positive};
 use crate::fluid::Fluid;
 use crate::fluid_rates::{PairContext, PairData, PhaseConst};
 use crate::moving_wall_guard::first_moving_crossing;
-use crate::settings::{DensityMethod, SphSettings};
+use crate::settings::{DensityMethod, Domain, SphSettings};
 use crate::time_step::{TimeStepLimits, max_acceleration};
 use crate::wall::{WallModel, WallSet};
 use crate::wall_guard::{first_crossing, nearest_surface_sample};
@@ -394,8 +394,9 @@ impl SphSolver {
 
     fn build_fluid_grid(&mut self, positions: &[DVec3]) {
         let d = self.settings.domain;
+        let (min, max) = fluid_grid_bounds(&d, self.kernel.support(), positions);
         self.grid
-            .rebuild(d.min, d.max, self.kernel.support(), d.periodic, positions);
+            .rebuild(min, max, self.kernel.support(), d.periodic, positions);
     }
 
     fn build_wall_grids(&mut self, walls: &[WallSet]) {
@@ -916,4 +917,40 @@ impl SphSolver {
             })
             .collect()
     }
+}
+
+/// Bounds of the fluid's cell grid (m): the domain on periodic axes; on the others the particles'
+/// bounding box plus one support radius and one cell, snapped outwards to the domain's own cell
+/// lattice (cells of half the support from `domain.min`) and clamped to the domain's grid. The
+/// snapping keeps the cells (and so the cell order every gather follows) those of the whole-domain
+/// grid, while a small fluid in a large domain no longer pays for the empty cells every step
+/// (27 particles in a 4 m box at dx = 0.01 had 19 M cells rebuilt per step). Falls back to the
+/// domain when there is no finite position.
+fn fluid_grid_bounds(domain: &Domain, support: f64, positions: &[DVec3]) -> (DVec3, DVec3) {
+    let (lo, hi) = positions.iter().fold(
+        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let (mut min, mut max) = (domain.min, domain.max);
+    let cell = 0.5 * support;
+    for a in 0..3 {
+        if domain.periodic[a] || !(lo[a].is_finite() && hi[a].is_finite()) || cell <= 0.0 {
+            continue;
+        }
+        let full = ((domain.max[a] - domain.min[a]) / cell).ceil().max(1.0);
+        let margin = support + cell;
+        let k0 = ((lo[a] - margin - domain.min[a]) / cell)
+            .floor()
+            .clamp(0.0, full - 1.0);
+        let k1 = ((hi[a] + margin - domain.min[a]) / cell)
+            .ceil()
+            .clamp(k0 + 1.0, full);
+        min[a] = domain.min[a] + k0 * cell;
+        max[a] = if k1 >= full {
+            domain.max[a]
+        } else {
+            domain.min[a] + k1 * cell
+        };
+    }
+    (min, max)
 }
