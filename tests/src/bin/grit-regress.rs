@@ -109,6 +109,17 @@ fn main() -> ExitCode {
                 None
             }
         };
+        // A reviewed reference with an empty quick list marks a full-only case (as in
+        // `cargo test`'s quick subset): `--quick` skips it unless it is being blessed.
+        if options.quick && !options.bless && reference.as_ref().is_some_and(|r| r.quick.is_empty())
+        {
+            eprintln!(
+                "grit-regress: {} is full-only (empty quick list in {}): skipped",
+                case.name(),
+                path.display()
+            );
+            continue;
+        }
         let (result, wall_s) = run_case(case.as_ref(), &ctx);
         if options.bless {
             match &result {
