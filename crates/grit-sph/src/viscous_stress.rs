@@ -134,10 +134,13 @@ pub(crate) fn add_acceleration(
                             && d.dot(n) - depth > 0.0
                             && !occlusion.blocks_wall(i, d, n, depth)
                         {
-                            let rho_w = wall.density[w];
-                            let m_w = rho_w * wall.volume[w];
-                            let s = ti + tau[i] * (1.0 / (rho_w * rho_w));
-                            a += s * kernel.gradient(d, r2.sqrt()) * m_w;
+                            // The wall mirrors the fluid's specific stress tau_i / rho_i^2
+                            // (as its pressure term mirrors p / rho^2); its mass rho_w V_w
+                            // carries the Adami wet fraction (rho_w = phi rho), so dry wall
+                            // particles above the surface fade out instead of growing as
+                            // 1 / phi through tau / rho_w^2.
+                            let m_w = wall.density[w] * wall.volume[w];
+                            a += (ti + ti) * kernel.gradient(d, r2.sqrt()) * m_w;
                         }
                     });
                 }
