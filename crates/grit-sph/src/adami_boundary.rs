@@ -135,25 +135,26 @@ pub(crate) fn extrapolate_wall_state(
                 let rho0 = phases[0].rest_density;
                 return (0.0, rho0, vel[w], 0u8);
             }
-            // Wet fraction beside the surface point. The wet-side test is the one of this
-            // particle (relative to x_w: x_f - x_w = (x_m - x_w) - d_m).
-            let xm = xw + (depth[w] + 0.5 * spacing) * nrm[w];
-            let mut s_fluid = 0.0;
-            grid.for_each_within(fluid.position, xm, support, |f, dm, r2| {
-                let d = dm - (xm - xw);
-                if wet(f, d) {
-                    s_fluid += fluid.mass[f] / fluid.density[f] * kernel.value(r2.sqrt());
-                }
-            });
-            let mut s_wall = 0.0;
-            wall_grid.for_each_within(pos, xm, support, |b, _, r2| {
-                s_wall += vol[b] * kernel.value(r2.sqrt());
-            });
             let ph = best_phase as usize;
             let hydro = (gravity - acc[w]).dot(srr);
             // Only a particle above its fluid (negative hydrostatic term) can stand beside air
-            // over a free surface; below or level with it Adami's state is kept.
+            // over a free surface; below or level with it Adami's state is kept (and the two
+            // Shepard sums of the wet fraction are not needed).
             let phi = if hydro < 0.0 {
+                // Wet fraction beside the surface point. The wet-side test is the one of this
+                // particle (relative to x_w: x_f - x_w = (x_m - x_w) - d_m).
+                let xm = xw + (depth[w] + 0.5 * spacing) * nrm[w];
+                let mut s_fluid = 0.0;
+                grid.for_each_within(fluid.position, xm, support, |f, dm, r2| {
+                    let d = dm - (xm - xw);
+                    if wet(f, d) {
+                        s_fluid += fluid.mass[f] / fluid.density[f] * kernel.value(r2.sqrt());
+                    }
+                });
+                let mut s_wall = 0.0;
+                wall_grid.for_each_within(pos, xm, support, |b, _, r2| {
+                    s_wall += vol[b] * kernel.value(r2.sqrt());
+                });
                 wet_fraction(s_fluid, s_wall)
             } else {
                 1.0
