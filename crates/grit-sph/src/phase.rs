@@ -1,6 +1,7 @@
 //! A fluid phase: material and equation of state of one kind of fluid particle.
 
 use crate::eos::Eos;
+use crate::tait::SoundSpeed;
 use serde::{Deserialize, Serialize};
 
 /// Viscosity models of a phase; both may be on at once.
@@ -35,4 +36,24 @@ pub struct FluidPhase {
     /// and densities are held at or above the density of that pressure (below it they would
     /// change nothing); `None` leaves tension unlimited.
     pub pressure_floor: Option<f64>,
+}
+
+impl FluidPhase {
+    /// Water (rho_0 = 1000 kg/m^3) with the Tait equation (gamma = 7) at the given sound speed
+    /// `c0` (m/s), dynamic viscosity `dynamic` (Pa s), Monaghan `artificial_alpha`, and no
+    /// pressure floor.
+    pub fn tait_water(c0: f64, dynamic: f64, artificial_alpha: f64) -> Self {
+        Self {
+            rest_density: 1000.0,
+            eos: Eos::Tait {
+                gamma: 7.0,
+                sound_speed: SoundSpeed::Given(c0),
+            },
+            viscosity: Viscosity {
+                dynamic,
+                artificial_alpha,
+            },
+            pressure_floor: None,
+        }
+    }
 }

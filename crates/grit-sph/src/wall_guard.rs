@@ -119,7 +119,7 @@ pub(crate) fn nearest_surface_sample(
 
 #[cfg(test)]
 mod tests {
-    use crate::{Domain, Eos, Fluid, FluidPhase, SoundSpeed, SphSettings, SphSolver, Viscosity};
+    use crate::{Domain, Fluid, FluidPhase, SphSettings, SphSolver};
     use crate::{WallModel, WallSet};
     use glam::DVec3;
 
@@ -131,18 +131,7 @@ mod tests {
     #[test]
     fn guard_momentum_is_booked_on_the_crossed_triangle() {
         let dx = 1e-3;
-        let phase = FluidPhase {
-            rest_density: 1000.0,
-            eos: Eos::Tait {
-                gamma: 7.0,
-                sound_speed: SoundSpeed::Given(100.0),
-            },
-            viscosity: Viscosity {
-                dynamic: 0.0,
-                artificial_alpha: 0.0,
-            },
-            pressure_floor: None,
-        };
+        let phase = FluidPhase::tait_water(100.0, 0.0, 0.0);
         let domain = Domain {
             min: DVec3::splat(-0.01),
             max: DVec3::splat(0.01),

@@ -23,18 +23,7 @@ use grit_sph::*;
 
 /// Water with a given sound speed (m/s), no viscosity: the lone particle has no neighbours.
 fn water() -> FluidPhase {
-    FluidPhase {
-        rest_density: 1000.0,
-        eos: Eos::Tait {
-            gamma: 7.0,
-            sound_speed: SoundSpeed::Given(100.0),
-        },
-        viscosity: Viscosity {
-            dynamic: 0.0,
-            artificial_alpha: 0.0,
-        },
-        pressure_floor: None,
-    }
+    FluidPhase::tait_water(100.0, 0.0, 0.0)
 }
 
 /// Runs one step of a lone particle that starts `gap` (in dx) on the wet side of T1's plane

@@ -11,18 +11,7 @@ use glam::{DQuat, DVec3};
 use grit_sph::*;
 
 fn water(c0: f64) -> FluidPhase {
-    FluidPhase {
-        rest_density: 1000.0,
-        eos: Eos::Tait {
-            gamma: 7.0,
-            sound_speed: SoundSpeed::Given(c0),
-        },
-        viscosity: Viscosity {
-            dynamic: 1e-3,
-            artificial_alpha: 0.1,
-        },
-        pressure_floor: None,
-    }
+    FluidPhase::tait_water(c0, 1e-3, 0.1)
 }
 
 /// A piston: the plane x = x_p across a channel periodic in y and z (side `l`), normal +x,

@@ -9,18 +9,7 @@ use grit_sph::*;
 const DX: f64 = 5.0e-4;
 
 fn water() -> FluidPhase {
-    FluidPhase {
-        rest_density: 1000.0,
-        eos: Eos::Tait {
-            gamma: 7.0,
-            sound_speed: SoundSpeed::Given(1480.0),
-        },
-        viscosity: Viscosity {
-            dynamic: 1e-3,
-            artificial_alpha: 0.02,
-        },
-        pressure_floor: None,
-    }
+    FluidPhase::tait_water(1480.0, 1e-3, 0.02)
 }
 
 /// Deterministic pseudo-random numbers in [-1, 1).

@@ -5,18 +5,7 @@ use glam::DVec3;
 use grit_sph::*;
 
 fn water(c0: f64, mu: f64, alpha: f64) -> FluidPhase {
-    FluidPhase {
-        rest_density: 1000.0,
-        eos: Eos::Tait {
-            gamma: 7.0,
-            sound_speed: SoundSpeed::Given(c0),
-        },
-        viscosity: Viscosity {
-            dynamic: mu,
-            artificial_alpha: alpha,
-        },
-        pressure_floor: None,
-    }
+    FluidPhase::tait_water(c0, mu, alpha)
 }
 
 /// Lattice block of particles at `lo + (i + 1/2) dx`, `n` per axis, density from `rho(x)` and
