@@ -671,7 +671,10 @@ impl DemSolver {
                         );
                         for &entry in &this.pairs.entries[s..e] {
                             let k = (entry >> 1) as usize;
-                            if !this.pairs.active[k] {
+                            // Pairs apart carry a zero force (written by the pair pass), so
+                            // only the rolling torque, not zeroed, needs the flag; adding a
+                            // zero leaves every sum as it was (f and t never hold -0.0 here).
+                            if rolling && !this.pairs.active[k] {
                                 continue;
                             }
                             let p = &pf[k];
@@ -850,8 +853,10 @@ impl DemSolver {
         let sum = ri + rj;
         let dist2 = d.length_squared();
         if dist2 >= sum * sum {
-            // Not touching: only the flag is written (state and force are ignored when unset).
+            // Not touching: the flag and a zero force are written (the state is ignored when
+            // unset; the zero force lets the gather add every pair without a branch).
             *act = false;
+            *pf = PairForce::default();
             // Not touching: it matters only if it can touch within this step.
             let dvd = (g.velocity[i] - g.velocity[j]).dot(d);
             if dvd >= 0.0 {
