@@ -222,7 +222,8 @@ impl DemSolver {
                 }
                 *act = true;
                 let mut roll = DVec3::ZERO;
-                let (_, pf) = self.eval_touching(grains, i, j, st, &mut roll, h);
+                let pg = super::PairGrains::new(grains, rotation);
+                let (_, pf) = self.eval_touching(&pg, i, j, st, &mut roll, h);
                 let (si, sj) = (set.slot[i] as usize, set.slot[j] as usize);
                 f_int[si] += pf.f;
                 f_int[sj] -= pf.f;

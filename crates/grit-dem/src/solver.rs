@@ -210,6 +210,48 @@ impl WallCtx {
     }
 }
 
+/// The grain arrays the pair law reads, all cut to one common length `n` (the shortest; equal
+/// for validated grains), so that inside an inlined pair loop one bounds check per grain index
+/// covers every array.
+#[derive(Clone, Copy)]
+struct PairGrains<'a> {
+    position: &'a [DVec3],
+    velocity: &'a [DVec3],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    material: &'a [u16],
+    /// Angular velocities [rad/s] when rotation is on.
+    omega: Option<&'a [DVec3]>,
+}
+
+impl<'a> PairGrains<'a> {
+    /// Views of `g`'s arrays; `omega` only when `rotation` is on and the grains have them.
+    #[inline(always)]
+    fn new(g: &'a Grains, rotation: bool) -> Self {
+        let w = if rotation {
+            g.angular_velocity.as_deref()
+        } else {
+            None
+        };
+        let n = g
+            .position
+            .len()
+            .min(g.velocity.len())
+            .min(g.radius.len())
+            .min(g.mass.len())
+            .min(g.material.len())
+            .min(w.map_or(usize::MAX, <[DVec3]>::len));
+        Self {
+            position: &g.position[..n],
+            velocity: &g.velocity[..n],
+            radius: &g.radius[..n],
+            mass: &g.mass[..n],
+            material: &g.material[..n],
+            omega: w.map(|w| &w[..n]),
+        }
+    }
+}
+
 /// What the pair pass learned of one pair.
 #[derive(Debug, Clone, Copy)]
 struct PairOutcome {
@@ -396,6 +438,7 @@ impl DemSolver {
     /// always accepted.
     pub fn stable_dt(&mut self, grains: &mut Grains) -> Result<f64, DemError> {
         self.prepare(grains, 0.0)?;
+        let pg = PairGrains::new(grains, false);
         let parts: Vec<(Q2, f64)> = (0..self.pairs.len())
             .collect::<Vec<usize>>()
             .par_chunks(PAIR_CHUNK)
@@ -409,7 +452,7 @@ impl DemSolver {
                     if local || d2 >= r * r {
                         return acc;
                     }
-                    let (q, tr) = self.pair_limit(grains, i, j);
+                    let (q, tr) = self.pair_limit(&pg, i, j);
                     (acc.0.min(q), acc.1.min(tr))
                 })
             })
@@ -434,7 +477,7 @@ impl DemSolver {
     }
 
     /// (q^2 of `Q2`, Rayleigh time if touching) of a pair.
-    fn pair_limit(&self, grains: &Grains, i: usize, j: usize) -> (Q2, f64) {
+    fn pair_limit(&self, grains: &PairGrains, i: usize, j: usize) -> (Q2, f64) {
         let d = grains.position[i] - grains.position[j];
         let dist = d.length();
         let (ri, rj) = (grains.radius[i], grains.radius[j]);
@@ -458,7 +501,7 @@ impl DemSolver {
 
     /// Smaller Rayleigh time of the two grains of a touching pair [s] (infinite when unused).
     #[inline(always)]
-    fn rayleigh_pair(&self, g: &Grains, i: usize, j: usize) -> f64 {
+    fn rayleigh_pair(&self, g: &PairGrains, i: usize, j: usize) -> f64 {
         if self.config.rayleigh_fraction.is_none() {
             return f64::INFINITY;
         }
@@ -573,13 +616,14 @@ impl DemSolver {
                 .zip(pair_roll.par_chunks_mut(PAIR_CHUNK))
                 .enumerate()
                 .map(|(c, ((((xc, ec), fc), ac), rc))| {
+                    let g = PairGrains::new(g, this.config.rotation);
                     let mut acc = (Q2::NONE, f64::INFINITY, 0usize, Vec::new());
                     for (o, (((xi, pf), act), roll)) in
                         xc.iter_mut().zip(fc).zip(ac).zip(rc).enumerate()
                     {
                         let k = c * PAIR_CHUNK + o;
                         let ex = ec.as_deref_mut().map(|e| &mut e[o]);
-                        let r = this.eval_pair(g, k, xi, ex, pf, act, roll, dt, x10);
+                        let r = this.eval_pair(&g, k, xi, ex, pf, act, roll, dt, x10);
                         acc.0 = acc.0.min(r.q);
                         acc.1 = acc.1.min(r.tr);
                         acc.2 += r.touching;
@@ -837,7 +881,7 @@ impl DemSolver {
     #[allow(clippy::too_many_arguments)]
     fn eval_pair(
         &self,
-        g: &Grains,
+        g: &PairGrains,
         k: usize,
         xi_out: &mut DVec3,
         extra_out: Option<&mut [f64; 3]>,
@@ -914,7 +958,7 @@ impl DemSolver {
     #[inline(always)]
     fn eval_touching(
         &self,
-        g: &Grains,
+        g: &PairGrains,
         i: usize,
         j: usize,
         st: &mut ContactState,
@@ -932,11 +976,7 @@ impl DemSolver {
         };
         let dv = g.velocity[i] - g.velocity[j];
         let mut rel = dv;
-        let omega = if self.config.rotation {
-            g.angular_velocity.as_deref()
-        } else {
-            None
-        };
+        let omega = g.omega;
         if let Some(w) = omega {
             rel -= (ri * w[i] + rj * w[j]).cross(n);
         }
