@@ -4,7 +4,8 @@
 //! Prints grain-steps per second for 1 and 2 rayon threads and the contacts per grain.
 //!
 //! `cargo run --release -p grit-dem --example bench_dem [-- --grains N --steps S --threads T
-//! --spacing-centi-r 220]` (lattice spacing in hundredths of a radius).
+//! --first-threads F --spacing-centi-r 220]` (runs F..=T rayon threads, F = 1 by default;
+//! lattice spacing in hundredths of a radius).
 
 use glam::DVec3;
 use grit_dem::hertz::rayleigh_time;
@@ -44,6 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n = arg("--grains", 100_000);
     let steps = arg("--steps", 1000);
     let threads_max = arg("--threads", 2);
+    let threads_min = arg("--first-threads", 1).max(1);
     // Lattice spacing in hundredths of a radius (default 220: 2.2 r).
     let spacing_r = arg("--spacing-centi-r", 220) as f64 / 100.0;
     let mat = DemMaterial::elastic(2650.0, 5e7, 0.25);
@@ -74,7 +76,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     .collect();
     println!("settling bed: {n} grains, {steps} steps, dt = {dt:.4e} s (0.2 Rayleigh time)");
     let mut results = Vec::new();
-    for threads in 1..=threads_max {
+    for threads in threads_min..=threads_max {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()?;
