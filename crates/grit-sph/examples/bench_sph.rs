@@ -51,6 +51,24 @@ fn water(c0: f64, alpha: f64) -> FluidPhase {
     }
 }
 
+/// FNV-1a hash of the bits of the fluid's positions, velocities and densities, printed so
+/// that A/B runs of bit-identical changes can be checked as such.
+fn state_hash(fluid: &Fluid) -> u64 {
+    let mut h = 0xcbf29ce484222325u64;
+    let mut eat = |x: f64| {
+        for b in x.to_bits().to_le_bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x100000001b3);
+        }
+    };
+    for i in 0..fluid.len() {
+        let (p, v) = (fluid.position[i], fluid.velocity[i]);
+        for x in [p.x, p.y, p.z, v.x, v.y, v.z, fluid.density[i]] {
+            eat(x);
+        }
+    }
+    h
+}
+
 fn print_phases(t: &PhaseTimings) -> String {
     let tot = t.total().max(1e-300);
     format!(
@@ -162,7 +180,11 @@ fn bench_spheric2(dx: f64, end_time: f64, threads: usize) {
         particle_steps as f64 / cpu.max(1e-9) / 1e6,
         load()
     );
-    println!("  phases: {}", print_phases(&t));
+    println!(
+        "  phases: {}; state hash {:016x}",
+        print_phases(&t),
+        state_hash(&fluid)
+    );
 }
 
 fn periodic_cube(n_side: usize, dx: f64) -> (SphSolver, Fluid) {

@@ -25,6 +25,20 @@ pub struct CellGrid {
     near: Vec<bool>,
 }
 
+/// `x.floor() as i64` without the libm call (`floor` is a function call on baseline x86-64,
+/// about 1 % of a SPHERIC-2 run): truncation, minus one for negative non-integers. The same
+/// value as `x.floor() as i64` for every finite x with |x| < 2^63 (cell coordinates), NaN
+/// gives 0 as before; beyond 2^63 the cast saturates as before.
+#[inline(always)]
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
 impl CellGrid {
     /// Rebuilds the grid for `positions` (m). `min`/`max` bound the grid (m), `cell` is the
     /// largest search radius (m; cells are at least half of it); `periodic[a]` wraps axis a with
@@ -124,9 +138,18 @@ impl CellGrid {
         self.near = a;
     }
 
+    /// Unclamped cell range `(lo, hi)` along axis `a` of the ball of `radius` around `q`
+    /// (padded by 1e-6 cell).
+    #[inline]
+    fn ball_cells(&self, q: DVec3, radius: f64, a: usize) -> (i64, i64) {
+        let r = radius * self.inv_cell[a] + 1e-6;
+        let c = (q[a] - self.min[a]) * self.inv_cell[a];
+        (floor_i64(c - r), floor_i64(c + r))
+    }
+
     #[inline]
     fn axis_cell(&self, p: DVec3, a: usize) -> i64 {
-        ((p[a] - self.min[a]) * self.inv_cell[a]).floor() as i64
+        floor_i64((p[a] - self.min[a]) * self.inv_cell[a])
     }
 
     #[inline]
@@ -201,6 +224,39 @@ impl CellGrid {
         q: DVec3,
         radius: f64,
         first: usize,
+        f: F,
+    ) {
+        self.visit::<false, F>(q, radius, first, f);
+    }
+
+    /// Like [`CellGrid::for_each_within`] (same particles, same order), visiting only the
+    /// cells of the 5^3 block that the ball of `radius` (m) around `q` overlaps: for a radius
+    /// well below the grid's `cell` (e.g. the no-penetration guard's reach of about one
+    /// spacing) that is 2-3 cells per axis instead of 5. At the full radius it visits the same
+    /// cells as `for_each_within` and only adds two `floor`s per axis.
+    #[inline]
+    pub fn for_each_within_trimmed<F: FnMut(usize, DVec3, f64)>(
+        &self,
+        positions: &[DVec3],
+        q: DVec3,
+        radius: f64,
+        mut f: F,
+    ) {
+        debug_assert_eq!(positions.len(), self.sorted.len());
+        self.visit::<true, _>(q, radius, 0, |_, j, d, r2| f(j, d, r2));
+    }
+
+    /// The query behind the public visitors; with `TRIM`, the cell offsets per axis are cut
+    /// to the cells that can hold a particle within `radius` of `q` (a subset of the 5^3
+    /// block that keeps its order, so the visits are those of the full block that pass the
+    /// distance test, in the same order). Edge cells on non-periodic axes also hold the
+    /// particles beyond the bounds, so the cut is clamped into the grid like the cell index.
+    #[inline(always)]
+    fn visit<const TRIM: bool, F: FnMut(usize, usize, DVec3, f64)>(
+        &self,
+        q: DVec3,
+        radius: f64,
+        first: usize,
         mut f: F,
     ) {
         if self.sorted.is_empty() {
@@ -216,12 +272,20 @@ impl CellGrid {
         for a in 0..3 {
             let d = self.dims[a] as i64;
             let mut n = 0;
+            // Offsets k (relative to the query's cell) of the cells the ball can reach; the
+            // ball's ends are padded by 1e-6 cell against rounding in the cell arithmetic.
+            let (mut klo, mut khi) = (-2i64, 2i64);
             if self.periodic[a] {
                 let l = self.length[a];
                 q[a] = self.min[a] + (q[a] - self.min[a]).rem_euclid(l);
                 let v = self.axis_cell(q, a).clamp(0, d - 1);
                 centre[a] = v as usize;
-                for k in -2..=2i64 {
+                if TRIM {
+                    let (lo, hi) = self.ball_cells(q, radius, a);
+                    klo = klo.max(lo - v);
+                    khi = khi.min(hi - v);
+                }
+                for k in klo..=khi {
                     let c = v + k;
                     let (cc, sh) = if c < 0 {
                         (c + d, l)
@@ -237,15 +301,21 @@ impl CellGrid {
             } else {
                 let v = self.axis_cell(q, a);
                 centre[a] = v.clamp(0, d - 1) as usize;
-                for k in -2..=2 {
+                let (mut clo, mut chi) = (0, d - 1);
+                if TRIM {
+                    let (lo, hi) = self.ball_cells(q, radius, a);
+                    (clo, chi) = (lo.clamp(0, d - 1), hi.clamp(0, d - 1));
+                }
+                for k in klo..=khi {
                     let c = v + k;
-                    if c >= 0 && c < d {
+                    if c >= clo && c <= chi {
                         ranges[a][n] = c as usize;
                         n += 1;
                     }
                 }
-                // A query point far outside still sees the edge cell it would be clamped to.
-                if n == 0 {
+                // A query point far outside still sees the edge cell it would be clamped to
+                // (when the untrimmed block misses the grid, as without trimming).
+                if n == 0 && (v + 2 < 0 || v - 2 >= d) {
                     ranges[a][0] = v.clamp(0, d - 1) as usize;
                     n = 1;
                 }
@@ -312,6 +382,67 @@ mod tests {
                 })
                 .collect();
             assert_eq!(found, brute);
+        }
+    }
+
+    #[test]
+    fn trimmed_query_visits_the_same_particles_in_the_same_order() {
+        // The trimmed visitor must give exactly the full block's visits (same j, same bits of
+        // d and r2, same order) for any radius up to the cell, periodic or not, including
+        // query points on cell boundaries and outside the bounds.
+        let mut s = 99u64;
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (min, max) = (DVec3::ZERO, DVec3::new(1.0, 0.7, 0.5));
+        let pts: Vec<DVec3> = (0..600)
+            .map(|_| DVec3::new(rnd(), rnd() * 0.7, rnd() * 0.5))
+            .collect();
+        let cell = 0.12;
+        for periodic in [[true, false, false], [false; 3], [true; 3]] {
+            let mut g = CellGrid::default();
+            g.rebuild(min, max, cell, periodic, &pts);
+            let mut queries: Vec<DVec3> = pts.clone();
+            queries.push(DVec3::new(0.06, 0.12, 0.18)); // on cell boundaries
+            queries.push(DVec3::new(-0.05, 0.35, 0.55)); // just outside
+            queries.push(DVec3::new(0.5, -3.0, 0.2)); // far outside
+            for (k, q) in queries.iter().enumerate() {
+                let radius = cell * [0.05, 0.3, 0.5, 0.51, 0.99, 1.0][k % 6];
+                let (mut full, mut trimmed) = (Vec::new(), Vec::new());
+                g.for_each_within(&pts, *q, radius, |j, d, r2| full.push((j, d, r2)));
+                g.for_each_within_trimmed(&pts, *q, radius, |j, d, r2| trimmed.push((j, d, r2)));
+                assert_eq!(full, trimmed, "{periodic:?} q {q} r {radius}");
+            }
+        }
+    }
+
+    #[test]
+    fn floor_i64_matches_floor() {
+        for x in [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.999999999,
+            -2.000000001,
+            1e15 + 0.5,
+            -1e15 - 0.5,
+            4.5e18,
+            -4.5e18,
+            1e300,
+            -1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ] {
+            assert_eq!(super::floor_i64(x), x.floor() as i64, "{x}");
         }
     }
 }

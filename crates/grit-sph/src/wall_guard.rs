@@ -72,7 +72,13 @@ fn first_patch_crossing(
     let half = 0.5 * wall.spacing;
     // Patch radius covering a square sample cell (diagonal / 2) with a margin.
     let patch = 0.75 * wall.spacing;
-    grid.for_each_within(&wall.position, to, radius, |w, _, _| {
+    // Reach: a crossed patch's sample lies within patch + depth + |step| of `to` (the
+    // crossing point c is within `patch` of the anchor, `to` within |step| of c, the sample
+    // `depth <= half` behind its anchor along the unit normal), so the query is cut to that
+    // radius plus a margin of 0.1 spacing; it visits a subset of the full query's samples
+    // that holds every one that can cross, in the same order, so the result is the same.
+    let reach = (patch + half + (to - from).length() + 0.1 * wall.spacing).min(radius);
+    grid.for_each_within_trimmed(&wall.position, to, reach, |w, _, _| {
         // Surface samples only: the first layer (depth <= spacing/2) or surface particles.
         if wall.depth[w] > half + 1e-12 * wall.spacing {
             return;
