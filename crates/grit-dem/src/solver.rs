@@ -722,20 +722,16 @@ impl DemSolver {
                                 continue;
                             }
                             let p = &pf[k];
-                            if entry & 1 == 0 {
-                                f += p.f;
-                                if rolling {
-                                    t += -radius[i] * p.nxf + pr[k];
-                                } else if rotation {
-                                    t += -radius[i] * p.nxf;
-                                }
-                            } else {
-                                f -= p.f;
-                                if rolling {
-                                    t += -radius[i] * p.nxf - pr[k];
-                                } else if rotation {
-                                    t += -radius[i] * p.nxf;
-                                }
+                            // +1 when the grain is the pair's i, -1 when it is j, without a
+                            // branch on the side (x + (-1) y == x - y exactly, so the sums are
+                            // those of separate add and subtract branches).
+                            let sign =
+                                f64::from_bits(1.0f64.to_bits() | (u64::from(entry & 1) << 63));
+                            f += sign * p.f;
+                            if rolling {
+                                t += -radius[i] * p.nxf + sign * pr[k];
+                            } else if rotation {
+                                t += -radius[i] * p.nxf;
                             }
                         }
                         if let Some(ext) = external_force.get(i) {
