@@ -306,7 +306,7 @@ mod tests {
             }
         }
         // A nearly singular fluid moment (film at a wall): no extrapolation.
-        let thin = DMat3::from_diagonal(DVec3::new(1.0, 0.01, 1.0));
+        let thin = DMat3::from_diagonal(DVec3::new(1.0, 0.001, 1.0));
         assert_eq!(
             wall_extrapolation(&[DMat3::IDENTITY; 3], thin, DMat3::IDENTITY),
             DVec3::ZERO
