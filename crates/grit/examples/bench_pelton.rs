@@ -15,6 +15,8 @@
 //! then the change from each resolution to the next finer one as its error
 //! estimate; and where the wear sits on the bucket (share per model within 0.3 d0 of the
 //! splitter tip, on the cut-out lips, on the splitter ridge; grit::report::bucket_zones).
+//! Each run also prints its force series: the time-weighted mean fluid force on the first body
+//! and the impacts per 0.5 ms window (written as `<scene>_force_series.csv`).
 //! Files: `resolution.md`, `resolution.svg` and `zones.md` in the output folder, and each run's
 //! wear report (`<scene>_summary.md`, maps, ...).
 
@@ -138,6 +140,10 @@ fn parse_args(root: &Path) -> Result<Options, String> {
 /// Steps between two progress lines.
 const PROGRESS_STEPS: u64 = 2000;
 
+/// Window of the printed force series [s]: the time-weighted mean fluid force on the first body
+/// and the impacts on all bodies over each window (is the force still rising at the end?).
+const FORCE_WINDOW: f64 = 0.5e-3;
+
 /// How many inside-the-steel sightings per run are printed with their position and face.
 const MAX_NAMED_SIGHTINGS: u64 = 20;
 
@@ -260,11 +266,21 @@ fn run_one(
     let mut last: Vec<std::collections::HashMap<u64, (DVec3, bool)>> =
         vec![Default::default(); buckets.len()];
     let mut entries = 0u64;
+    // Force series: per FORCE_WINDOW, (sum of F dt [N s], sum of dt [s], impacts).
+    let mut series: Vec<(DVec3, f64, u64)> = Vec::new();
     let cpu0 = cpu_seconds();
     let t0 = Instant::now();
     world
         .run_until(end_time, |w, s| {
             recorder.observe(w, s);
+            let k = ((s.time - 0.5 * s.dt) / FORCE_WINDOW).max(0.0) as usize;
+            if series.len() <= k {
+                series.resize(k + 1, (DVec3::ZERO, 0.0, 0));
+            }
+            let f = s.body_fluid_force.first().copied().unwrap_or(DVec3::ZERO);
+            series[k].0 += f * s.dt;
+            series[k].1 += s.dt;
+            series[k].2 += s.impacts as u64;
             let n = (s.fluid_count + s.grain_count) as u64;
             particles = particles.max(n);
             particle_steps += n as f64;
@@ -344,6 +360,19 @@ fn run_one(
     if o.trace_entries {
         println!("{label}: {entries} fluid entries into the steel (every step)");
     }
+    let mut csv = String::from("t_start_ms,t_end_ms,force_x_N,force_y_N,force_z_N,impacts\n");
+    for (k, (f, t, n)) in series.iter().enumerate() {
+        let mean = if *t > 0.0 { *f / *t } else { DVec3::ZERO };
+        let (a, b) = (
+            k as f64 * FORCE_WINDOW * 1e3,
+            (k + 1) as f64 * FORCE_WINDOW * 1e3,
+        );
+        println!(
+            "{label}: force series {a:.2}-{b:.2} ms: mean fluid force {:.2} N on the first body, {n} impacts",
+            mean
+        );
+        csv += &format!("{a},{b},{},{},{},{n}\n", mean.x, mean.y, mean.z);
+    }
     if let Some(e) = error {
         return Err(e);
     }
@@ -358,6 +387,8 @@ fn run_one(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| label.to_string());
+    std::fs::write(out.join(format!("{stem}_force_series.csv")), csv)
+        .map_err(|e| format!("{stem}_force_series.csv: {e}"))?;
     let case = recorder
         .case_data(&world, &stem)
         .map_err(|e| e.to_string())?;
