@@ -103,20 +103,27 @@ pub(crate) fn first_moving_crossing(
         if wall.depth[w] > half + 1e-12 * wall.spacing {
             return;
         }
-        // The rotation over the step, fitted once per drift (only near a wall).
+        let a = wall.anchor(w);
+        let n = wall.normal[w];
+        let vw = wall.velocity[w];
+        let r0 = grid.image(from - a);
+        let d0 = r0.dot(n);
+        // Translation-only end distance: the rotation changes it by at most
+        // |omega| |p - a| dt + |omega| |v_w| dt^2 / 2, far below 0.05 spacing for any step a
+        // CFL limit allows (|v_w| dt < 0.25 h), so only drifts that end within 0.05 spacing of
+        // the translated plane need the rotation fit (rare: most wall neighbours sit ~0.5 dx out).
+        if d0 < 0.0 || d0 + (step - vw * dt).dot(n) >= 0.05 * wall.spacing {
+            return;
+        }
+        // The rotation over the step, fitted once per drift.
         let (omega, q) = *turn.get_or_insert_with(|| {
             let omega = local_rotation_rate(wall, grid, to, radius);
             (omega, DQuat::from_scaled_axis(omega * dt))
         });
-        let a = wall.anchor(w);
-        let n = wall.normal[w];
-        let vw = wall.velocity[w];
         // The sample's plane at the end of the step: the anchor on its circle to second
         // order (centripetal acceleration omega x v_w), the normal turned.
         let a1 = a + vw * dt + omega.cross(vw) * (0.5 * dt * dt);
         let n1 = q * n;
-        let r0 = grid.image(from - a);
-        let d0 = r0.dot(n);
         let d1 = grid.image(to - a1).dot(n1);
         if d0 >= 0.0 && d1 < 0.0 {
             let t = d0 / (d0 - d1);
