@@ -25,6 +25,13 @@
 //! `Rotating` motion. The put-back is the crossing point carried the same way, 0.05 spacing in
 //! front of the turned plane.
 //!
+//! The patch disc is 4/3 spacing (`wall_guard.rs`: 0.75): with 0.75 the three-bucket runner,
+//! after the rotation fix, had one fluid particle enter the steel through a corner of a
+//! sliver triangle (edges 1.45 / 1.52 / 2.46 mm at dx 1.5 mm, one sample 1.27 mm from its
+//! corners; the particle crossed the plane 1.127 mm from the sample). A larger disc reaches
+//! further past convex edges, where it may stop a drift that crosses the extended plane
+//! outside the steel (a local flow disturbance, no leak).
+//!
 //! Unlike `wall_guard.rs` the put-back is NOT checked against the other patches: with that
 //! check (the particle kept at `from + v_w dt` when the put-back crossed another patch) the
 //! rotating Pelton preset had 2 fluid particles a few micrometres inside the cup bottom by
@@ -92,8 +99,10 @@ pub(crate) fn first_moving_crossing(
 ) -> Option<MovingCrossing> {
     let mut best: Option<(f64, MovingCrossing)> = None;
     let half = 0.5 * wall.spacing;
-    // Patch radius covering a square sample cell (diagonal / 2) with a margin.
-    let patch = 0.75 * wall.spacing;
+    // Patch radius covering the sample's sub-triangle: the sampler's sub-triangles have edges
+    // up to 2 spacings, so a corner lies up to 2/3 of a median, 4/3 spacing, from the sample
+    // (`tests/sliver_triangle_guard.rs`; 0.75 spacing left the corners of slivers uncovered).
+    let patch = (4.0 / 3.0) * wall.spacing;
     let step = to - from;
     let mut turn: Option<(DVec3, DQuat)> = None;
     // The samples within `radius` (the support) of the drift's end: a wall moves far less
