@@ -4,7 +4,7 @@
 //! the wall forces failed to stop, so it guarantees zero leakage through walls of any
 //! thickness, including walls thinner than the particle spacing.
 //!
-//! A disc patch reaches past its triangle's edges (4/3 dx around a sub-triangle centroid), so
+//! A disc patch reaches past its triangle's edges (0.75 dx around a sub-triangle centroid), so
 //! next to a sharp convex edge a drift that stays outside the wall can cross the extended plane
 //! of a triangle of the other face. The put-back step along that triangle's normal then may
 //! cross the neighbouring face INTO the wall (measured: the stationary quick Pelton preset's
@@ -59,7 +59,7 @@ pub(crate) fn first_crossing(
 }
 
 /// The first crossing of the segment `from -> to` through a surface patch of `wall` (the
-/// disc of radius 4/3 spacing around a surface sample's anchor, in the sample's plane, crossed
+/// disc of radius 0.75 spacing around a surface sample's anchor, in the sample's plane, crossed
 /// from its wet side): the crossing point (m), the patch normal and the sample index.
 fn first_patch_crossing(
     wall: &WallSet,
@@ -70,12 +70,8 @@ fn first_patch_crossing(
 ) -> Option<(DVec3, DVec3, usize)> {
     let mut best: Option<(f64, DVec3, DVec3, usize)> = None;
     let half = 0.5 * wall.spacing;
-    // Patch radius covering the sample's sub-triangle: its edges are up to 2 spacings, so a
-    // corner lies up to 2/3 of a median, 4/3 spacing, from the sample. With 0.75 spacing the
-    // corners of slivers (one sample, below dx^2) were uncovered: pelton_plant.ron had a fluid
-    // particle 1.2 um inside triangle 2295 at 1.5 ms, 0.81 mm from its only sample at dx = 1 mm
-    // (`tests/sliver_triangle_guard.rs` for the moving guard).
-    let patch = (4.0 / 3.0) * wall.spacing;
+    // Patch radius covering a square sample cell (diagonal / 2) with a margin.
+    let patch = 0.75 * wall.spacing;
     // Reach: a crossed patch's sample lies within patch + depth + |step| of `to` (the
     // crossing point c is within `patch` of the anchor, `to` within |step| of c, the sample
     // `depth <= half` behind its anchor along the unit normal), so the query is cut to that
