@@ -248,25 +248,72 @@ fn bench_cube(n_side: usize, steps: usize, threads: usize) {
     println!("  phases: {}", print_phases(&t));
 }
 
+/// Command-line usage, printed by `--help` and after a bad argument.
+const USAGE: &str = "usage: bench_sph [--dx METRES (0.04)] [--end-time SECONDS (1.0)] \
+[--threads N[,N...] (1,2)] [--max PARTICLES (1000000)] [--skip-spheric] [--skip-cube]";
+
+/// The value after `name` parsed as `T` and accepted by `ok`, the default when `name` is
+/// absent, or an error naming the argument and the value.
+fn parsed<T: std::str::FromStr>(
+    args: &[String],
+    name: &str,
+    default: T,
+    ok: impl Fn(&T) -> bool,
+) -> Result<T, String> {
+    match args.iter().position(|a| a == name) {
+        None => Ok(default),
+        Some(k) => {
+            let v = args.get(k + 1).ok_or(format!("{name} needs a value"))?;
+            v.parse()
+                .ok()
+                .filter(|x| ok(x))
+                .ok_or(format!("{name} {v}: not a valid value"))
+        }
+    }
+}
+
+/// Checks every argument (unknown ones are refused, not ignored) and reads the options:
+/// (dx in m, end time in s, thread counts, largest cube particle count).
+fn options(args: &[String]) -> Result<(f64, f64, Vec<usize>, usize), String> {
+    let valued = ["--dx", "--end-time", "--threads", "--max"];
+    let mut k = 1;
+    while k < args.len() {
+        match args[k].as_str() {
+            a if valued.contains(&a) => k += 2,
+            "--skip-spheric" | "--skip-cube" => k += 1,
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    let dx = parsed(args, "--dx", 0.04, |x: &f64| x.is_finite() && *x > 0.0)?;
+    let end_time = parsed(args, "--end-time", 1.0, |x: &f64| x.is_finite() && *x > 0.0)?;
+    let max = parsed(args, "--max", 1_000_000usize, |_| true)?;
+    let threads = match args.iter().position(|a| a == "--threads") {
+        None => vec![1, 2],
+        Some(k) => {
+            let v = args.get(k + 1).ok_or("--threads needs a value")?;
+            v.split(',')
+                .map(|t| t.parse::<usize>().ok().filter(|n| *n > 0))
+                .collect::<Option<Vec<_>>>()
+                .ok_or(format!("--threads {v}: give counts >= 1, comma-separated"))?
+        }
+    };
+    Ok((dx, end_time, threads, max))
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let arg = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|k| args.get(k + 1))
-            .cloned()
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return;
+    }
+    let (dx, end_time, threads, max) = match options(&args) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("bench_sph: {e}\n{USAGE}");
+            std::process::exit(2);
+        }
     };
     let flag = |name: &str| args.iter().any(|a| a == name);
-    let max: usize = arg("--max")
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1_000_000);
-    let dx: f64 = arg("--dx").and_then(|s| s.parse().ok()).unwrap_or(0.04);
-    let end_time: f64 = arg("--end-time")
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1.0);
-    let threads: Vec<usize> = arg("--threads")
-        .map(|s| s.split(',').filter_map(|t| t.parse().ok()).collect())
-        .unwrap_or_else(|| vec![1, 2]);
     println!(
         "grit-sph bench (Wendland C2, h/dx = 1.5, Tait, continuity + Fourtakas diffusion, AV + Morris, Adami walls)"
     );

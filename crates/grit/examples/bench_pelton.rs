@@ -3,7 +3,7 @@
 //! fine = `pelton_finer.ron`: fluid spacing 1.5, 1.0 and 0.667 mm, a constant refinement ratio
 //! of 1.5, bucket grids refined by the same ratio), all run to one common end time.
 //!
-//! Usage: `bench_pelton [--end-time SECONDS] [--out DIR] [--threads N] [SCENE.ron ...]`
+//! Usage: `bench_pelton [--end-time SECONDS] [--out DIR] [--threads N] [--trace-entries] [SCENE.ron ...]`
 //! (default end time 2 ms, default folder `target/bench/pelton`, default scenes the ladder above).
 //!
 //! For every resolution it prints and writes the particle count, steps, wall and process CPU
@@ -112,6 +112,18 @@ fn parse_args(root: &Path) -> Result<Options, String> {
                         .filter(|n: &usize| *n > 0)
                         .ok_or(format!("--threads {v}: give at least 1"))?,
                 );
+            }
+            "--help" | "-h" => {
+                println!(
+                    "usage: bench_pelton [--end-time SECONDS (0.002)] [--out DIR \
+                     (target/bench/pelton)] [--threads N] [--trace-entries] [SCENE.ron ...]"
+                );
+                std::process::exit(0);
+            }
+            other if other.starts_with('-') => {
+                return Err(format!(
+                    "unknown option {other}: see --help (scene files are given by path)"
+                ));
             }
             other => {
                 let p = PathBuf::from(other);
