@@ -16,13 +16,51 @@ use grit_dem::{
 };
 use std::time::Instant;
 
+/// Command-line usage, printed by `--help` and after a bad argument.
+const USAGE: &str = "usage: bench_dem [--grains N (100000)] [--steps S (1000)] [--threads T (2)] \
+[--first-threads F (1)] [--spacing-centi-r C (220)]";
+
+/// The options this bench takes; each needs a whole number >= 1.
+const OPTIONS: [&str; 5] = [
+    "--grains",
+    "--steps",
+    "--threads",
+    "--first-threads",
+    "--spacing-centi-r",
+];
+
+/// Refuses unknown arguments and values that are not whole numbers >= 1 (naming them), so a
+/// typo does not silently run the default set-up; prints the usage for `--help`.
+fn check_args() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        std::process::exit(0);
+    }
+    let mut k = 0;
+    while k < args.len() {
+        let a = args[k].as_str();
+        if !OPTIONS.contains(&a) {
+            return Err(format!("unknown argument {a}\n{USAGE}"));
+        }
+        let v = args
+            .get(k + 1)
+            .ok_or(format!("{a} needs a value\n{USAGE}"))?;
+        if v.parse::<usize>().map_or(true, |n| n == 0) {
+            return Err(format!("{a} {v}: give a whole number >= 1\n{USAGE}"));
+        }
+        k += 2;
+    }
+    Ok(())
+}
+
+/// The value of option `name` (checked by [`check_args`]), or `default`.
 fn arg(name: &str, default: usize) -> usize {
     let args: Vec<String> = std::env::args().collect();
     args.iter()
         .position(|a| a == name)
         .and_then(|k| args.get(k + 1))
-        .and_then(|v| v.parse::<f64>().ok())
-        .map(|v| v as usize)
+        .and_then(|v| v.parse::<usize>().ok())
         .unwrap_or(default)
 }
 
@@ -42,6 +80,7 @@ fn cpu_seconds() -> f64 {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    check_args()?;
     let n = arg("--grains", 100_000);
     let steps = arg("--steps", 1000);
     let threads_max = arg("--threads", 2);
