@@ -352,16 +352,22 @@ impl CellGrid {
 mod tests {
     use super::*;
 
-    #[test]
-    fn finds_exactly_the_brute_force_neighbours_with_periodic_images() {
-        // Pseudo-random points in a periodic-in-x box; compare with an O(n^2) search.
-        let mut s = 12345u64;
-        let mut rnd = || {
+    /// Pseudo-random numbers in [0, 1) from a 64-bit linear congruential generator (Knuth's
+    /// MMIX constants) seeded with `seed`: the same sequence on every machine.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed;
+        move || {
             s = s
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        }
+    }
+
+    #[test]
+    fn finds_exactly_the_brute_force_neighbours_with_periodic_images() {
+        // Pseudo-random points in a periodic-in-x box; compare with an O(n^2) search.
+        let mut rnd = uniform(12345);
         let min = DVec3::ZERO;
         let max = DVec3::new(1.0, 0.7, 0.5);
         let pts: Vec<DVec3> = (0..500)
@@ -390,13 +396,7 @@ mod tests {
         // The trimmed visitor must give exactly the full block's visits (same j, same bits of
         // d and r2, same order) for any radius up to the cell, periodic or not, including
         // query points on cell boundaries and outside the bounds.
-        let mut s = 99u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = uniform(99);
         let (min, max) = (DVec3::ZERO, DVec3::new(1.0, 0.7, 0.5));
         let pts: Vec<DVec3> = (0..600)
             .map(|_| DVec3::new(rnd(), rnd() * 0.7, rnd() * 0.5))
