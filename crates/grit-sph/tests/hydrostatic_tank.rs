@@ -25,18 +25,7 @@ fn run_tank(dx: f64, t_end: f64, print: bool) -> TankRun {
     let nxy = (w / dx).round() as usize;
     let nz = (h / dx).round() as usize;
     let c0 = 10.0 * (g * h).sqrt();
-    let phase = FluidPhase {
-        rest_density: 1000.0,
-        eos: Eos::Tait {
-            gamma: 7.0,
-            sound_speed: SoundSpeed::Given(c0),
-        },
-        viscosity: Viscosity {
-            dynamic: 1.0e-3,
-            artificial_alpha: 0.1,
-        },
-        pressure_floor: None,
-    };
+    let phase = FluidPhase::tait_water(c0, 1.0e-3, 0.1);
     let top = DVec3::new(w, w, 1.5 * h);
     let domain = Domain {
         min: DVec3::splat(-0.2 * w),

@@ -48,18 +48,7 @@ fn box_mesh() -> (Vec<DVec3>, Vec<[u32; 3]>) {
 fn run(dx: f64, t_end: f64) -> (usize, usize) {
     let g = 9.81;
     let c0 = 10.0 * (2.0 * g * COLUMN_DEPTH).sqrt();
-    let phase = FluidPhase {
-        rest_density: 1000.0,
-        eos: Eos::Tait {
-            gamma: 7.0,
-            sound_speed: SoundSpeed::Given(c0),
-        },
-        viscosity: Viscosity {
-            dynamic: 1e-3,
-            artificial_alpha: 0.02,
-        },
-        pressure_floor: None,
-    };
+    let phase = FluidPhase::tait_water(c0, 1e-3, 0.02);
     let tank = DVec3::from(TANK);
     let domain = Domain {
         min: DVec3::splat(-0.2),

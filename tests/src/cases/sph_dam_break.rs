@@ -76,18 +76,7 @@ impl RegressionCase for SphDamBreak {
         let ly = ny as f64 * dx;
         let tank = DVec3::new(4.0 * l, ly, 3.0 * l);
         let c0 = p.sound_factor * (2.0 * g * 2.0 * l).sqrt();
-        let phase = FluidPhase {
-            rest_density: 1000.0,
-            eos: Eos::Tait {
-                gamma: 7.0,
-                sound_speed: SoundSpeed::Given(c0),
-            },
-            viscosity: Viscosity {
-                dynamic: 1.0e-3,
-                artificial_alpha: p.alpha,
-            },
-            pressure_floor: None,
-        };
+        let phase = FluidPhase::tait_water(c0, 1.0e-3, p.alpha);
         let domain = Domain {
             min: DVec3::new(-0.5 * l, 0.0, -0.5 * l),
             max: DVec3::new(4.5 * l, ly, 4.0 * l),

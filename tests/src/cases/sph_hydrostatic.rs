@@ -98,18 +98,7 @@ fn run_tank(p: &Params, dx: f64, t_end: f64) -> Result<TankRun, String> {
     let (w, h) = (nxy as f64 * dx, nz as f64 * dx);
     let g = 9.81;
     let c0 = 10.0 * (g * h).sqrt();
-    let phase = FluidPhase {
-        rest_density: 1000.0,
-        eos: Eos::Tait {
-            gamma: 7.0,
-            sound_speed: SoundSpeed::Given(c0),
-        },
-        viscosity: Viscosity {
-            dynamic: 1.0e-3,
-            artificial_alpha: p.alpha,
-        },
-        pressure_floor: None,
-    };
+    let phase = FluidPhase::tait_water(c0, 1.0e-3, p.alpha);
     let top = DVec3::new(w, w, 1.5 * h);
     let domain = Domain {
         min: DVec3::splat(-0.2 * w),

@@ -194,18 +194,7 @@ pub(crate) fn run_spheric2(ctx: &CaseContext, p: Params) -> Result<Vec<Observabl
     };
     let g = 9.81;
     let c0 = p.sound_factor * (2.0 * g * COLUMN_DEPTH).sqrt();
-    let phase = FluidPhase {
-        rest_density: 1000.0,
-        eos: Eos::Tait {
-            gamma: 7.0,
-            sound_speed: SoundSpeed::Given(c0),
-        },
-        viscosity: Viscosity {
-            dynamic: p.viscosity,
-            artificial_alpha: p.alpha,
-        },
-        pressure_floor: None,
-    };
+    let phase = FluidPhase::tait_water(c0, p.viscosity, p.alpha);
     let tank = DVec3::from(TANK);
     let domain = Domain {
         min: DVec3::splat(-0.2),
