@@ -26,8 +26,7 @@ fn particle_on_rotating_plate(
     steps: usize,
 ) -> (usize, f64, usize) {
     let dx = 1.5e-3;
-    let mut phase = FluidPhase::tait_water(100.0, 0.0, 0.0);
-    phase.viscosity.artificial_alpha = 0.0;
+    let phase = FluidPhase::tait_water(100.0, 0.0, 0.0);
     let domain = Domain {
         min: DVec3::splat(-0.2),
         max: DVec3::splat(0.2),

@@ -21,8 +21,7 @@ use grit_sph::*;
 /// (inside the triangle) 0.01 dx in front of it, lies behind the triangle's plane.
 fn particle_at_sliver_corner(bary: [f64; 3], steps: usize) -> usize {
     let dx = 1.5e-3;
-    let mut phase = FluidPhase::tait_water(150.0, 0.0, 0.0);
-    phase.viscosity.artificial_alpha = 0.0;
+    let phase = FluidPhase::tait_water(150.0, 0.0, 0.0);
     let domain = Domain {
         min: DVec3::splat(-0.05),
         max: DVec3::splat(0.05),
