@@ -41,6 +41,7 @@ pub mod distribution;
 pub mod error;
 pub mod events;
 pub mod grains;
+mod half_stencil;
 pub mod hertz;
 pub mod lattice;
 pub mod material;

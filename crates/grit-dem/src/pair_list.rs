@@ -1,5 +1,5 @@
 //! The Verlet list of grain pairs: every pair closer than r_i + r_j + e_i + e_j, once, found
-//! through the `grit_kernels::CellGrid`, where each grain's reach e = skin/2 + 2 |v| dt covers
+//! by a half-stencil walk of a cell list (`half_stencil`), where each grain's reach e = skin/2 + 2 |v| dt covers
 //! its motion over the step about to be taken (so predicted impacts of fast grains are in the
 //! list); rebuilt when a grain's displacement since the build plus its motion over the next step
 //! exceeds its reach, or grains were added or removed. A pair missing from the list is then
@@ -10,9 +10,9 @@
 
 use crate::error::DemError;
 use crate::grains::Grains;
+use crate::half_stencil::CellBins;
 use crate::pair_history::PairHistory;
 use glam::DVec3;
-use grit_kernels::{CellGrid, GridSpec};
 use rayon::prelude::*;
 
 /// Grains per work item of the rebuild (fixed, so the output order never depends on threads).
@@ -126,137 +126,117 @@ impl PairList {
 
     /// Rebuilds the list, carrying the histories of surviving pairs over by id.
     /// `dt` [s] is the step about to be taken (0 when unknown): each grain's reach covers its
-    /// motion over it.
+    /// motion over it. Slow-slow pairs come from one half-stencil walk of a cell list
+    /// (`half_stencil`: each pair found once, squared distances); the few "fast" grains, whose
+    /// reach exceeds the skin, search their own wider neighbourhood. The pairs are then put in
+    /// key order by a counting sort on the lower index (ids ascend with the index unless the
+    /// caller reordered grains; otherwise a sort by key), and one pass over them writes the
+    /// arrays, carries the histories over and counts the CSR.
     pub fn rebuild(&mut self, grains: &Grains, skin: f64, dt: f64) -> Result<(), DemError> {
-        let n = grains.len();
-        let r_max = grains.radius.iter().copied().fold(0.0, f64::max);
+        let n = grains
+            .len()
+            .min(grains.radius.len())
+            .min(grains.velocity.len());
+        let (pos, rad, ids) = (&grains.position[..n], &grains.radius[..n], &grains.id[..n]);
         let half = 0.5 * skin;
-        let reach: Vec<f64> = grains
-            .velocity
+        let reach: Vec<f64> = grains.velocity[..n]
             .iter()
             .map(|v| half + 2.0 * v.length() * dt)
             .collect();
         // "Fast" grains reach further than a skin: they search with their own reach (few);
-        // the others search with the largest slow reach.
+        // the others are paired by the half-stencil walk, in cells one slow range wide.
         let fast = |e: f64| e > skin;
-        let e_slow = reach
-            .iter()
-            .copied()
-            .filter(|&e| !fast(e))
-            .fold(half, f64::max);
-        let e_all = reach.iter().copied().fold(half, f64::max);
-        let mut found: Vec<(u64, u64, u32, u32)> = Vec::new();
+        let (mut r_max, mut e_slow, mut e_all, mut n_fast) = (0.0f64, half, half, 0usize);
+        for (&r, &e) in rad.iter().zip(&reach) {
+            r_max = r_max.max(r);
+            e_all = e_all.max(e);
+            if fast(e) {
+                n_fast += 1;
+            } else {
+                e_slow = e_slow.max(e);
+            }
+        }
+        let mut pairs: Vec<(u32, u32)> = Vec::new();
         if n > 1 && r_max > 0.0 {
-            // Cells at least one interaction range wide; coarser when a far-away grain would
-            // make the bounding box need too many cells (queries stay exact, just slower).
-            let mut cell = 2.0 * (r_max + e_slow);
-            let mut spec = GridSpec::bounding(&grains.position, cell);
-            loop {
-                let l = spec.lengths();
-                let cells = ((l.x / cell).ceil() + 1.0)
-                    * ((l.y / cell).ceil() + 1.0)
-                    * ((l.z / cell).ceil() + 1.0);
-                if cells <= (1u64 << 24) as f64 || !cells.is_finite() {
-                    break;
-                }
-                cell *= 2.0;
-                spec = GridSpec::bounding(&grains.position, cell);
-            }
-            let grid =
-                CellGrid::build(spec, &grains.position).map_err(|e| DemError::NeighbourGrid {
-                    reason: e.to_string(),
-                })?;
-            {
-                let pos = &grains.position;
-                let rad = &grains.radius;
-                let ids = &grains.id;
-                let reach = &reach;
-                // Fixed chunks of grains, one output vector each (no allocation per grain);
-                // each grain's pairs sorted by key so the whole list comes out sorted whenever
-                // ids ascend with the index (always, unless the caller reordered grains).
-                let per: Vec<Vec<(u64, u64, u32, u32)>> = (0..n.div_ceil(REBUILD_CHUNK))
-                    .into_par_iter()
-                    .map(|c| {
-                        let lo = c * REBUILD_CHUNK;
-                        let hi = (lo + REBUILD_CHUNK).min(n);
-                        let mut out = Vec::with_capacity(8 * (hi - lo));
-                        for a in lo..hi {
-                            let first = out.len();
-                            let (ra, ea) = (rad[a], reach[a]);
-                            // Each pair once: slow-slow from the lower index, fast-slow from the
-                            // fast grain, fast-fast from the lower index.
-                            let fa = fast(ea);
-                            let q = ra + r_max + ea + if fa { e_all } else { e_slow };
-                            grid.for_each_within(pos, pos[a], q, |b, _d, r| {
-                                let fb = fast(reach[b]);
-                                let mine = if fa == fb { b > a } else { fa };
-                                if mine && r < ra + rad[b] + ea + reach[b] {
-                                    let (i, j) = if ids[a] < ids[b] { (a, b) } else { (b, a) };
-                                    out.push((ids[i], ids[j], i as u32, j as u32));
-                                }
-                            });
-                            out[first..].sort_unstable_by_key(|p| (p.0, p.1));
+            // Extent r + e of each grain; NaN keeps a fast grain out of the walk.
+            let ext: Vec<f64> = rad
+                .iter()
+                .zip(&reach)
+                .map(|(&r, &e)| if fast(e) { f64::NAN } else { r + e })
+                .collect();
+            let bins = CellBins::build(pos, &ext, 2.0 * (r_max + e_slow))?;
+            pairs = bins.close_pairs();
+            if n_fast > 0 {
+                // Each fast pair once: fast-slow from the fast grain, fast-fast from the lower
+                // index.
+                for a in (0..n).filter(|&a| fast(reach[a])) {
+                    let (ra, ea) = (rad[a], reach[a]);
+                    let q = ra + r_max + ea + e_all;
+                    bins.for_each_near(pos[a], q, |b| {
+                        let mine = if fast(reach[b]) { b > a } else { b != a };
+                        let s = ra + rad[b] + ea + reach[b];
+                        if mine && (pos[a] - pos[b]).length_squared() < s * s {
+                            pairs.push((a as u32, b as u32));
                         }
-                        out
-                    })
-                    .collect();
-                let total = per.iter().map(Vec::len).sum();
-                found = Vec::with_capacity(total);
-                for v in per {
-                    found.extend_from_slice(&v);
+                    });
                 }
             }
         }
-        if !found.is_sorted_by_key(|p| (p.0, p.1)) {
-            found.par_sort_unstable_by_key(|p| (p.0, p.1));
-        }
-        // Carry histories over by merging the two sorted key lists.
+        // Pair order: ascending (lower id, higher id).
+        let (pi, pj) = order_by_key(&mut pairs, ids, n);
+        let np = pi.len();
+        // One pass: the key, the history carried over by merging the two sorted key lists,
+        // and the CSR counts.
         let mut state = PairHistory {
             keep_extra: self.state.keep_extra,
             ..PairHistory::default()
         };
-        state.resize(found.len());
-        let mut active = vec![false; found.len()];
-        let mut local = vec![false; found.len()];
+        state.resize(np);
+        let mut active = vec![false; np];
+        let mut local = vec![false; np];
+        let mut key = Vec::with_capacity(np);
+        let mut count = vec![0u32; n + 1];
+        let (old_key, old_active) = (&self.key, &self.active);
+        let m = old_key.len().min(old_active.len()).min(self.state.len());
         let mut o = 0;
-        for (k, p) in found.iter().enumerate() {
-            let key = (p.0, p.1);
-            while o < self.key.len() && self.key[o] < key {
+        for k in 0..np {
+            let (i, j) = (pi[k] as usize, pj[k] as usize);
+            let kk = (ids[i], ids[j]);
+            key.push(kk);
+            count[i + 1] += 1;
+            count[j + 1] += 1;
+            while o < m && old_key[o] < kk {
                 o += 1;
             }
-            if o < self.key.len() && self.key[o] == key && self.active[o] {
+            if o < m && old_key[o] == kk && old_active[o] {
                 state.set(k, &self.state.get(o, true));
                 active[k] = true;
                 local[k] = self.local.get(o).copied().unwrap_or(false);
             }
         }
-        self.key = found.iter().map(|p| (p.0, p.1)).collect();
-        self.i = found.iter().map(|p| p.2).collect();
-        self.j = found.iter().map(|p| p.3).collect();
-        self.active = active;
-        self.state = state;
-        self.local = local;
         // Per-grain CSR, ascending pair index per grain.
-        let mut count = vec![0u32; n + 1];
-        for k in 0..self.i.len() {
-            count[self.i[k] as usize + 1] += 1;
-            count[self.j[k] as usize + 1] += 1;
-        }
         for g in 0..n {
             count[g + 1] += count[g];
         }
         let mut fill = count.clone();
-        let mut entries = vec![0u32; 2 * self.i.len()];
-        for k in 0..self.i.len() {
-            let (a, b) = (self.i[k] as usize, self.j[k] as usize);
+        let mut entries = vec![0u32; 2 * np];
+        for k in 0..np {
+            let (a, b) = (pi[k] as usize, pj[k] as usize);
             entries[fill[a] as usize] = (k as u32) << 1;
             fill[a] += 1;
             entries[fill[b] as usize] = ((k as u32) << 1) | 1;
             fill[b] += 1;
         }
+        self.key = key;
+        self.i = pi;
+        self.j = pj;
+        self.active = active;
+        self.state = state;
+        self.local = local;
         self.start = count;
         self.entries = entries;
-        self.built_at = grains.position.clone();
+        self.built_at.clear();
+        self.built_at.extend_from_slice(pos);
         self.reach = reach;
         self.skin = skin;
         self.layout = grains.layout_version();
@@ -272,5 +252,134 @@ impl PairList {
     /// True when there is no candidate pair.
     pub fn is_empty(&self) -> bool {
         self.i.is_empty()
+    }
+}
+
+/// Puts unordered close pairs (a, b) of `n` grains with ids `ids` into the list's order and
+/// returns (i, j): i the grain with the lower id, pairs ascending by (id_i, id_j). When ids
+/// ascend with the index that is ascending (i, j): a counting sort on i, then each grain's few
+/// partners sorted; otherwise a sort by key.
+fn order_by_key(pairs: &mut [(u32, u32)], ids: &[u64], n: usize) -> (Vec<u32>, Vec<u32>) {
+    let np = pairs.len();
+    if !ids.windows(2).all(|w| w[0] < w[1]) {
+        for p in pairs.iter_mut() {
+            if ids[p.1 as usize] < ids[p.0 as usize] {
+                *p = (p.1, p.0);
+            }
+        }
+        pairs.par_sort_unstable_by_key(|p| (ids[p.0 as usize], ids[p.1 as usize]));
+        return pairs.iter().map(|p| (p.0, p.1)).unzip();
+    }
+    let mut off = vec![0u32; n + 1];
+    for p in pairs.iter_mut() {
+        if p.1 < p.0 {
+            *p = (p.1, p.0);
+        }
+        off[p.0 as usize + 1] += 1;
+    }
+    for g in 0..n {
+        off[g + 1] += off[g];
+    }
+    let mut fill = off.clone();
+    let mut pj = vec![0u32; np];
+    for &(a, b) in pairs.iter() {
+        let slot = &mut fill[a as usize];
+        pj[*slot as usize] = b;
+        *slot += 1;
+    }
+    let mut pi = Vec::with_capacity(np);
+    for g in 0..n {
+        let (s, e) = (off[g] as usize, off[g + 1] as usize);
+        let seg = &mut pj[s..e];
+        // Insertion sort: a grain has a handful of partners.
+        for x in 1..seg.len() {
+            let v = seg[x];
+            let mut y = x;
+            while y > 0 && seg[y - 1] > v {
+                seg[y] = seg[y - 1];
+                y -= 1;
+            }
+            seg[y] = v;
+        }
+        pi.resize(e, g as u32);
+    }
+    (pi, pj)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+
+    /// Random grains of radii 0.5-1.5 mm in a 20 mm cube, one in 25 fast (its reach is
+    /// several skins); `swap` exchanges two grains' slots so ids no longer ascend.
+    fn cloud(swap: bool) -> (Grains, f64, f64) {
+        let mut rng = SplitMix64::new(3);
+        let mut g = Grains::new();
+        for k in 0..1500 {
+            let x = DVec3::new(rng.uniform(), rng.uniform(), rng.uniform()) * 0.02;
+            let v = if k % 25 == 3 {
+                DVec3::new(rng.normal(), rng.normal(), rng.normal()) * 40.0
+            } else {
+                DVec3::new(rng.normal(), rng.normal(), rng.normal()) * 0.1
+            };
+            let r = 5e-4 + 1e-3 * rng.uniform();
+            g.push(x, v, r, 1e-6, 0).unwrap();
+        }
+        if swap {
+            for v in [0usize, 7, 500] {
+                let w = 1499 - v;
+                g.id.swap(v, w);
+                g.position.swap(v, w);
+                g.velocity.swap(v, w);
+                g.radius.swap(v, w);
+            }
+        }
+        (g, 1.5e-4, 1e-5)
+    }
+
+    /// The rebuilt list holds exactly the pairs closer than r_i + r_j + e_i + e_j (all-pairs
+    /// check), in ascending (lower id, higher id) order, with a CSR listing each grain's pairs
+    /// in ascending pair order; for ascending ids and for ids out of order.
+    #[test]
+    fn rebuild_equals_all_pairs_in_key_order() {
+        for swap in [false, true] {
+            let (g, skin, dt) = cloud(swap);
+            let mut list = PairList::default();
+            list.rebuild(&g, skin, dt).unwrap();
+            let n = g.len();
+            let reach: Vec<f64> = g
+                .velocity
+                .iter()
+                .map(|v| 0.5 * skin + 2.0 * v.length() * dt)
+                .collect();
+            assert!(reach.iter().filter(|&&e| e > skin).count() > 20);
+            let mut want = Vec::new();
+            for a in 0..n {
+                for b in a + 1..n {
+                    let s = g.radius[a] + g.radius[b] + reach[a] + reach[b];
+                    if (g.position[a] - g.position[b]).length_squared() < s * s {
+                        let (i, j) = if g.id[a] < g.id[b] { (a, b) } else { (b, a) };
+                        want.push(((g.id[i], g.id[j]), i as u32, j as u32));
+                    }
+                }
+            }
+            want.sort_unstable();
+            assert!(want.len() > 2000, "{} pairs", want.len());
+            let got: Vec<_> = (0..list.len())
+                .map(|k| (list.key[k], list.i[k], list.j[k]))
+                .collect();
+            assert_eq!(got, want, "swap {swap}");
+            for gi in 0..n {
+                let e = &list.entries[list.start[gi] as usize..list.start[gi + 1] as usize];
+                assert!(e.windows(2).all(|w| w[0] < w[1]));
+                for &x in e {
+                    let k = (x >> 1) as usize;
+                    let side = if x & 1 == 0 { list.i[k] } else { list.j[k] };
+                    assert_eq!(side as usize, gi);
+                }
+            }
+            assert_eq!(list.entries.len(), 2 * list.len());
+        }
     }
 }
