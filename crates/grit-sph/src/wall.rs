@@ -79,6 +79,17 @@ pub struct WallSet {
     /// Force of the fluid on each triangle, N (sum of its particles' forces in index order);
     /// output.
     pub triangle_force: Vec<DVec3>,
+    /// Surface patch of each particle for the no-penetration guard (`wall_guard.rs`), world
+    /// frame: the offsets (m) from the particle's anchor of two corners of the sub-triangle
+    /// whose centroid it samples, counter-clockwise seen from the wet side (the third corner is
+    /// `-(p[0] + p[1])`, the anchor being the centroid). Both zero for analytic box faces,
+    /// whose guard patch is a disc of 0.75 spacing.
+    pub patch: Vec<[DVec3; 2]>,
+    /// [`WallSet::patch`] in the body frame (for `set_rigid_motion`).
+    pub local_patch: Vec<[DVec3; 2]>,
+    /// Largest distance from an anchor to a point of its guard patch, m (0.75 spacing for
+    /// disc patches): bounds the guard's neighbour query.
+    pub patch_reach: f64,
 }
 
 /// Analytic box faces: index of each face in `triangle` for walls from [`WallSet::box_tank`].
@@ -106,10 +117,30 @@ impl WallSet {
             ghost_phase: Vec::new(),
             particle_force: Vec::new(),
             triangle_force: vec![DVec3::ZERO; triangle_count],
+            patch: Vec::new(),
+            local_patch: Vec::new(),
+            patch_reach: 0.0,
         }
     }
 
+    /// Adds a particle whose guard patch is a disc of 0.75 spacing (analytic faces).
     fn add(&mut self, p: DVec3, n: DVec3, depth: f64, volume: f64, tri: u32) {
+        self.add_with_patch(p, n, depth, volume, tri, [DVec3::ZERO; 2]);
+        self.patch_reach = self.patch_reach.max(0.75 * self.spacing);
+    }
+
+    /// Adds a particle with the sub-triangle guard patch `patch` (see [`WallSet::patch`]).
+    fn add_with_patch(
+        &mut self,
+        p: DVec3,
+        n: DVec3,
+        depth: f64,
+        volume: f64,
+        tri: u32,
+        patch: [DVec3; 2],
+    ) {
+        self.patch.push(patch);
+        self.local_patch.push(patch);
         self.position.push(p);
         self.normal.push(n);
         self.depth.push(depth);
@@ -192,12 +223,17 @@ impl WallSet {
             for i in 0..k {
                 for j in 0..k - i {
                     // Upward sub-triangle (i, j), (i+1, j), (i, j+1).
+                    // Corners relative to the centroid: (-1/3, -1/3), (2/3, -1/3), (-1/3, 2/3)
+                    // in (e1, e2), counter-clockwise as the triangle.
                     let up = a + e1 * (i as f64 + 1.0 / 3.0) + e2 * (j as f64 + 1.0 / 3.0);
-                    w.extrude(up, n, sub_area, layers, t as u32);
+                    let up_patch = [-(e1 + e2) / 3.0, (2.0 * e1 - e2) / 3.0];
+                    w.extrude(up, n, sub_area, layers, t as u32, up_patch);
                     if i + j + 1 < k {
-                        // Downward sub-triangle (i+1, j), (i+1, j+1), (i, j+1).
+                        // Downward sub-triangle (i+1, j), (i+1, j+1), (i, j+1): corners
+                        // (1/3, -2/3), (1/3, 1/3), (-2/3, 1/3) from its centroid.
                         let down = a + e1 * (i as f64 + 2.0 / 3.0) + e2 * (j as f64 + 2.0 / 3.0);
-                        w.extrude(down, n, sub_area, layers, t as u32);
+                        let down_patch = [(e1 - 2.0 * e2) / 3.0, (e1 + e2) / 3.0];
+                        w.extrude(down, n, sub_area, layers, t as u32, down_patch);
                     }
                 }
             }
@@ -205,15 +241,29 @@ impl WallSet {
         Ok(w)
     }
 
-    fn extrude(&mut self, s: DVec3, n: DVec3, area: f64, layers: usize, tri: u32) {
+    fn extrude(
+        &mut self,
+        s: DVec3,
+        n: DVec3,
+        area: f64,
+        layers: usize,
+        tri: u32,
+        patch: [DVec3; 2],
+    ) {
+        let corner = patch[0]
+            .length()
+            .max(patch[1].length())
+            .max((patch[0] + patch[1]).length());
+        self.patch_reach = self.patch_reach.max(corner);
+        let volume = area * self.spacing;
         match self.model {
             WallModel::Adami { .. } => {
                 for l in 0..layers.max(1) {
                     let depth = (l as f64 + 0.5) * self.spacing;
-                    self.add(s - n * depth, n, depth, area * self.spacing, tri);
+                    self.add_with_patch(s - n * depth, n, depth, volume, tri, patch);
                 }
             }
-            WallModel::MonaghanKajtar { .. } => self.add(s, n, 0.0, area * self.spacing, tri),
+            WallModel::MonaghanKajtar { .. } => self.add_with_patch(s, n, 0.0, volume, tri, patch),
         }
     }
 
@@ -364,6 +414,7 @@ impl WallSet {
             let r = rotation * self.local_position[k];
             self.position[k] = r + translation;
             self.normal[k] = rotation * self.local_normal[k];
+            self.patch[k] = self.local_patch[k].map(|o| rotation * o);
             self.velocity[k] = linear_velocity + angular_velocity.cross(r);
             self.acceleration[k] = DVec3::ZERO;
         }

@@ -4,7 +4,13 @@
 //! the wall forces failed to stop, so it guarantees zero leakage through walls of any
 //! thickness, including walls thinner than the particle spacing.
 //!
-//! A disc patch reaches past its triangle's edges (0.75 dx around a sub-triangle centroid), so
+//! A sample's patch on a triangle mesh is its own sub-triangle (`WallSet::patch`), grown by
+//! 1e-3 spacing against round-off where two patches meet: the patches of a mesh tile its
+//! surface exactly, so a drift from the wet side into the steel always crosses one. The disc of
+//! 0.75 spacing around the centroid used before (still used for analytic box faces) left the
+//! far corners of sliver sub-triangles uncovered (0.73-0.81 mm from their sample at 1 mm
+//! spacing against the 0.75 mm disc: fluid entered the Pelton bucket there,
+//! `tests/sliver_corner_guard.rs`). A disc also reaches past its triangle's edges, so
 //! next to a sharp convex edge a drift that stays outside the wall can cross the extended plane
 //! of a triangle of the other face. The put-back step along that triangle's normal then may
 //! cross the neighbouring face INTO the wall (measured: the stationary quick Pelton preset's
@@ -58,9 +64,32 @@ pub(crate) fn first_crossing(
     })
 }
 
+/// Margin by which a sub-triangle patch is grown against round-off, in spacings.
+const PATCH_MARGIN: f64 = 1e-3;
+
+/// Whether `lateral` (m, the crossing point relative to the sample's anchor, in the sample's
+/// plane) lies on the patch of sample `w`: its sub-triangle grown by [`PATCH_MARGIN`], or for
+/// analytic faces (zero patch) the disc of 0.75 spacing.
+#[inline]
+fn on_patch(wall: &WallSet, w: usize, lateral: DVec3, n: DVec3) -> bool {
+    let [p0, p1] = wall.patch[w];
+    if p0 == DVec3::ZERO && p1 == DVec3::ZERO {
+        return lateral.length() <= 0.75 * wall.spacing;
+    }
+    let margin = PATCH_MARGIN * wall.spacing;
+    let p2 = -(p0 + p1);
+    // Counter-clockwise corners seen from the wet side: the point is inside (or within the
+    // margin) when it is on the inner side of each edge line.
+    [(p0, p1), (p1, p2), (p2, p0)].iter().all(|&(a, b)| {
+        let e = b - a;
+        e.cross(lateral - a).dot(n) >= -margin * e.length()
+    })
+}
+
 /// The first crossing of the segment `from -> to` through a surface patch of `wall` (the
-/// disc of radius 0.75 spacing around a surface sample's anchor, in the sample's plane, crossed
-/// from its wet side): the crossing point (m), the patch normal and the sample index.
+/// sample's sub-triangle, or for analytic faces the disc of radius 0.75 spacing around its
+/// anchor, in the sample's plane, crossed from its wet side): the crossing point (m), the
+/// patch normal and the sample index.
 fn first_patch_crossing(
     wall: &WallSet,
     grid: &CellGrid,
@@ -70,8 +99,8 @@ fn first_patch_crossing(
 ) -> Option<(DVec3, DVec3, usize)> {
     let mut best: Option<(f64, DVec3, DVec3, usize)> = None;
     let half = 0.5 * wall.spacing;
-    // Patch radius covering a square sample cell (diagonal / 2) with a margin.
-    let patch = 0.75 * wall.spacing;
+    // Largest anchor-to-patch distance (sub-triangle corner or disc radius), plus the margin.
+    let patch = wall.patch_reach + PATCH_MARGIN * wall.spacing;
     // Reach: a crossed patch's sample lies within patch + depth + |step| of `to` (the
     // crossing point c is within `patch` of the anchor, `to` within |step| of c, the sample
     // `depth <= half` behind its anchor along the unit normal), so the query is cut to that
@@ -92,7 +121,7 @@ fn first_patch_crossing(
             let t = d0 / (d0 - d1);
             let c = grid.image(from - a) + step * t;
             let lateral = c - n * c.dot(n);
-            if lateral.length() <= patch && best.is_none_or(|b| t < b.0) {
+            if best.is_none_or(|b| t < b.0) && on_patch(wall, w, lateral, n) {
                 best = Some((t, from + step * t, n, w));
             }
         }

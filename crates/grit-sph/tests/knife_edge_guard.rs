@@ -17,6 +17,11 @@
 //! the particle is still on the wet side of S (z > 0), exactly (no tolerance: a geometric
 //! test), for a wall at rest (`wall_guard.rs`; the moving-wall guard does not check its
 //! put-back, see `moving_wall_guard.rs`).
+//!
+//! Since the guard's patch on a mesh is the sample's own sub-triangle (session 5, issue 10:
+//! the disc left sliver corners uncovered, `tests/sliver_corner_guard.rs`), these crossings,
+//! which lie beside T1 and outside the steel, no longer engage the guard at all: the test now
+//! also asserts that (with the disc it stopped all four and relied on the put-back check).
 
 use glam::DVec3;
 use grit_sph::*;
@@ -96,7 +101,8 @@ fn put_back_at_a_knife_edge_stays_out_of_the_steel() {
     );
     let mut guarded = 0;
     // Crossing points on T1's plane above S (z > 0, x > 0): outside the steel but within
-    // 0.75 dx of T1's sample; the bucket's particle crossed at (0.31, 0.80, 0.027) dx.
+    // 0.75 dx of T1's sample (beside T1 itself); the bucket's particle crossed at
+    // (0.31, 0.80, 0.027) dx.
     for (y, z) in [(0.6, 0.015), (0.8, 0.027), (0.5, 0.01), (0.7, 0.04)] {
         let c = on_t1_plane(n1, y, z);
         assert!(c.x > 0.0 && c.x < 3.0, "above S: {c}");
@@ -108,6 +114,7 @@ fn put_back_at_a_knife_edge_stays_out_of_the_steel() {
             "put back through the side wall into the steel: crossing {c} dx, end {x} dx"
         );
     }
-    // The guard did act (else the test would test nothing): T1's patch caught the crossings.
-    assert!(guarded >= 4, "guard stops: {guarded}");
+    // Beside T1 there is no steel behind its plane: the sub-triangle patch lets these drifts
+    // pass (the disc patch stopped all four, guarded = 4).
+    assert_eq!(guarded, 0, "guard stops beside the triangle: {guarded}");
 }
