@@ -96,27 +96,19 @@ impl PairList {
             .map(|c| {
                 let lo = c * REBUILD_CHUNK;
                 let hi = (lo + REBUILD_CHUNK).min(n);
-                let (mut ok, mut r_max, mut out) = (true, 0.0f64, false);
-                for a in lo..hi {
-                    let (r, m) = (grains.radius[a], grains.mass[a]);
-                    let (x, v) = (grains.position[a], grains.velocity[a]);
-                    ok &= (r > 0.0) & (r < f64::INFINITY) & (m > 0.0) & (m < f64::INFINITY);
-                    // A NaN or infinite component makes the sum non-finite (finite values that
-                    // overflow it only send the caller to the detailed check, which passes).
-                    ok &= (x.x + x.y + x.z + (v.x + v.y + v.z)).is_finite();
-                    ok &= (grains.material[a] as usize) < materials;
-                    r_max = r_max.max(r);
-                    if built && !out {
-                        let e = if per_grain { self.reach[a] } else { half };
-                        let d2 = (x - self.built_at[a]).length_squared();
-                        let s2 = v.length_squared() * dt * dt;
-                        if 2.0 * (d2 + s2) > e * e {
-                            let s = s2.sqrt();
-                            out = e <= s || d2 > (e - s) * (e - s);
-                        }
-                    }
+                let g = ScanChunk {
+                    radius: &grains.radius[lo..hi],
+                    mass: &grains.mass[lo..hi],
+                    position: &grains.position[lo..hi],
+                    velocity: &grains.velocity[lo..hi],
+                    material: &grains.material[lo..hi],
+                };
+                let built_at = built.then(|| &self.built_at[lo..hi]);
+                if per_grain {
+                    g.scan(materials, built_at, self.reach[lo..hi].iter().copied(), dt)
+                } else {
+                    g.scan(materials, built_at, std::iter::repeat(half), dt)
                 }
-                (ok, r_max, out)
             })
             .collect();
         parts.into_iter().fold((true, 0.0, false), |a, b| {
@@ -252,6 +244,60 @@ impl PairList {
     /// True when there is no candidate pair.
     pub fn is_empty(&self) -> bool {
         self.i.is_empty()
+    }
+}
+
+/// One chunk of the grain arrays that `PairList::scan` reads.
+struct ScanChunk<'a> {
+    radius: &'a [f64],
+    mass: &'a [f64],
+    position: &'a [DVec3],
+    velocity: &'a [DVec3],
+    material: &'a [u16],
+}
+
+impl ScanChunk<'_> {
+    /// (all values valid, largest radius [m], some grain outran its reach `reach` [m] for a
+    /// step of `dt` [s] when built at `built_at`), as `PairList::scan`: two straight loops
+    /// over zipped slices, no bounds checks (the square root only for grains near their reach).
+    #[inline(always)]
+    fn scan(
+        &self,
+        materials: usize,
+        built_at: Option<&[DVec3]>,
+        reach: impl Iterator<Item = f64>,
+        dt: f64,
+    ) -> (bool, f64, bool) {
+        let (mut ok, mut r_max, mut out) = (true, 0.0f64, false);
+        let vals = self
+            .radius
+            .iter()
+            .zip(self.mass)
+            .zip(self.position)
+            .zip(self.velocity)
+            .zip(self.material);
+        for ((((&r, &m), &x), &v), &mat) in vals {
+            // r > 0 and m > 0 here, and a NaN or infinite component, radius or mass makes
+            // the sum non-finite (finite values that overflow it only send the caller to the
+            // detailed check, which passes).
+            let sum = x.x + x.y + x.z + (v.x + v.y + v.z) + (r + m);
+            ok &= (r > 0.0) & (m > 0.0) & sum.is_finite() & ((mat as usize) < materials);
+            r_max = r_max.max(r);
+        }
+        if let Some(b) = built_at {
+            let near = self.position.iter().zip(self.velocity).zip(b).zip(reach);
+            for (((&x, &v), &b), e) in near {
+                let d2 = (x - b).length_squared();
+                let s2 = v.length_squared() * dt * dt;
+                // |x - x_build| + |v| dt > e; (a + b)^2 <= 2 (a^2 + b^2) settles most grains
+                // without a square root.
+                if 2.0 * (d2 + s2) > e * e {
+                    let s = s2.sqrt();
+                    out |= e <= s || d2 > (e - s) * (e - s);
+                }
+            }
+        }
+        (ok, r_max, out)
     }
 }
 
