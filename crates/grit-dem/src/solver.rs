@@ -278,6 +278,18 @@ impl PairOutcome {
     };
 }
 
+/// A pair's history at the last accepted step, as the pair pass reads it.
+struct OldPair<'a> {
+    /// It touched (`PairList::active`).
+    was: bool,
+    /// It was a sub-stepped impact (`PairList::local`).
+    local: bool,
+    /// Its tangential spring [m] (meaningful only when `was`).
+    xi: &'a DVec3,
+    /// Its onset speed and Thornton-Ning maxima, where kept.
+    extra: Option<&'a [f64; 3]>,
+}
+
 /// Grains per work item of the grain pass (fixed, so the merge order never depends on threads).
 const GRAIN_CHUNK: usize = 1024;
 
@@ -589,6 +601,8 @@ impl DemSolver {
         // Pair pass: forces and new histories into scratch buffers (committed only if the step
         // is accepted), limits reduced; fixed chunks, each a plain loop.
         let np = self.pairs.len();
+        // `local` may be shorter than the list (missing entries read as false).
+        self.pairs.local.resize(np, false);
         self.next_state.resize(np);
         self.next_active.resize(np, false);
         self.pair_force.resize(np, PairForce::default());
@@ -617,18 +631,37 @@ impl DemSolver {
                 .enumerate()
                 .map(|(c, ((((xc, ec), fc), ac), rc))| {
                     let g = PairGrains::new(g, this.config.rotation);
+                    // This chunk's pairs and old histories as slices zipped with the outputs:
+                    // no bounds check per pair.
+                    let lo = c * PAIR_CHUNK;
+                    let hi = lo + xc.len();
+                    let p = &this.pairs;
+                    let old_extra = p.state.extra.get(lo..hi);
+                    let slots = p.i[lo..hi]
+                        .iter()
+                        .zip(&p.j[lo..hi])
+                        .zip(&p.active[lo..hi])
+                        .zip(&p.local[lo..hi])
+                        .zip(&p.state.xi[lo..hi]);
                     let mut acc = (Q2::NONE, f64::INFINITY, 0usize, Vec::new());
-                    for (o, (((xi, pf), act), roll)) in
-                        xc.iter_mut().zip(fc).zip(ac).zip(rc).enumerate()
+                    let outs = xc.iter_mut().zip(fc).zip(ac).zip(rc);
+                    for (o, ((((xi, pf), act), roll), ((((&i, &j), &was), &local), old_xi))) in
+                        outs.zip(slots).enumerate()
                     {
-                        let k = c * PAIR_CHUNK + o;
+                        let old = OldPair {
+                            was,
+                            local,
+                            xi: old_xi,
+                            extra: old_extra.and_then(|e| e.get(o)),
+                        };
                         let ex = ec.as_deref_mut().map(|e| &mut e[o]);
-                        let r = this.eval_pair(&g, k, xi, ex, pf, act, roll, dt, x10);
+                        let (i, j) = (i as usize, j as usize);
+                        let r = this.eval_pair(&g, i, j, &old, xi, ex, pf, act, roll, dt, x10);
                         acc.0 = acc.0.min(r.q);
                         acc.1 = acc.1.min(r.tr);
                         acc.2 += r.touching;
                         if r.impact {
-                            acc.3.push(k as u32);
+                            acc.3.push((lo + o) as u32);
                         }
                     }
                     acc
@@ -868,7 +901,8 @@ impl DemSolver {
         Ok(report)
     }
 
-    /// Evaluates pair `k` at the start of a step of `dt` [s]; returns its `PairOutcome`.
+    /// Evaluates the pair of grains `i` and `j` (its history at the last step `old`) at the
+    /// start of a step of `dt` [s]; returns its `PairOutcome`.
     /// A pair is an impact (left to `substep_impacts`) when it is not touching but can touch
     /// within the step at a speed whose contact-time limit is below `dt`, or when it is a
     /// touching impact that was sub-stepped at the last step (`PairList::local`) and still needs
@@ -878,7 +912,9 @@ impl DemSolver {
     fn eval_pair(
         &self,
         g: &PairGrains,
-        k: usize,
+        i: usize,
+        j: usize,
+        old: &OldPair,
         xi_out: &mut DVec3,
         extra_out: Option<&mut [f64; 3]>,
         pf: &mut PairForce,
@@ -887,7 +923,6 @@ impl DemSolver {
         dt: f64,
         x10: f64,
     ) -> PairOutcome {
-        let (i, j) = (self.pairs.i[k] as usize, self.pairs.j[k] as usize);
         let d = g.position[i] - g.position[j];
         let (ri, rj) = (g.radius[i], g.radius[j]);
         let sum = ri + rj;
@@ -918,14 +953,22 @@ impl DemSolver {
                 impact: false,
             };
         }
-        let was = self.pairs.active[k];
+        let was = old.was;
         let mut st = if was {
-            self.pairs.state.get(k, true)
+            // As `PairHistory::get`: fields not kept read as zero.
+            let [impact_speed, delta_max, f_max] = old.extra.copied().unwrap_or([0.0; 3]);
+            ContactState {
+                xi: *old.xi,
+                impact_speed,
+                delta_max,
+                f_max,
+                active: true,
+            }
         } else {
             ContactState::default()
         };
         *act = true;
-        let local = was && self.pairs.local.get(k).copied().unwrap_or(false);
+        let local = was && old.local;
         let (q, f) = self.eval_touching(g, i, j, &mut st, roll_out, dt);
         *xi_out = st.xi;
         if let Some(e) = extra_out {
