@@ -735,48 +735,45 @@ impl DemSolver {
                         ..Default::default()
                     };
                     let mut hits = Vec::new();
-                    for (o, (((ws, x), v), w)) in wsc.iter_mut().zip(xc).zip(vc).zip(wc).enumerate()
+                    // This chunk's grain values and CSR offsets as slices zipped with the
+                    // outputs (no bounds check per grain).
+                    let lo = c * GRAIN_CHUNK;
+                    let hi = lo + xc.len();
+                    let per = id[lo..hi]
+                        .iter()
+                        .zip(&mass[lo..hi])
+                        .zip(&radius[lo..hi])
+                        .zip(&material[lo..hi])
+                        .zip(this.pairs.start[lo..=hi].windows(2));
+                    let outs = wsc.iter_mut().zip(xc).zip(vc).zip(wc);
+                    for (o, ((((ws, x), v), w), ((((&gid, &m), &r), &mat), se))) in
+                        outs.zip(per).enumerate()
                     {
-                        let i = c * GRAIN_CHUNK + o;
+                        let i = lo + o;
                         if impact_set.contains(i) {
                             continue;
                         }
-                        let (mut f, mut t) = (DVec3::ZERO, DVec3::ZERO);
-                        let (s, e) = (
-                            this.pairs.start[i] as usize,
-                            this.pairs.start[i + 1] as usize,
-                        );
-                        for &entry in &this.pairs.entries[s..e] {
-                            let k = (entry >> 1) as usize;
-                            // Pairs apart carry a zero force (written by the pair pass), so
-                            // only the rolling torque, not zeroed, needs the flag; adding a
-                            // zero leaves every sum as it was (f and t never hold -0.0 here).
-                            if rolling && !this.pairs.active[k] {
-                                continue;
+                        let entries = &this.pairs.entries[se[0] as usize..se[1] as usize];
+                        let act = &this.pairs.active;
+                        let (mut f, t) = match (rolling, rotation) {
+                            (true, _) => gather_pair_forces::<true, true>(entries, pf, pr, act, r),
+                            (false, true) => {
+                                gather_pair_forces::<true, false>(entries, pf, pr, act, r)
                             }
-                            let p = &pf[k];
-                            // +1 when the grain is the pair's i, -1 when it is j, without a
-                            // branch on the side (x + (-1) y == x - y exactly, so the sums are
-                            // those of separate add and subtract branches).
-                            let sign =
-                                f64::from_bits(1.0f64.to_bits() | (u64::from(entry & 1) << 63));
-                            f += sign * p.f;
-                            if rolling {
-                                t += -radius[i] * p.nxf + sign * pr[k];
-                            } else if rotation {
-                                t += -radius[i] * p.nxf;
+                            (false, false) => {
+                                gather_pair_forces::<false, false>(entries, pf, pr, act, r)
                             }
-                        }
+                        };
                         if let Some(ext) = external_force.get(i) {
                             f += *ext;
                         }
-                        f += mass[i] * this.config.gravity;
+                        f += m * this.config.gravity;
                         let gv = GrainView {
                             index: i,
-                            id: id[i],
-                            mass: mass[i],
-                            radius: radius[i],
-                            material: material[i],
+                            id: gid,
+                            mass: m,
+                            radius: r,
+                            material: mat,
                         };
                         let out = this.advance_grain(
                             &gv,
@@ -1394,6 +1391,41 @@ impl DemSolver {
             wall_contacts: touched,
         })
     }
+}
+
+/// The sum of the pair forces [N] on a grain of radius `r` [m] and, with `ROT`, their torque
+/// [N m] (`ROLL`: with the rolling torques `pr`, skipping pairs apart), over its CSR `entries`
+/// in their fixed order. Pairs apart carry a zero force (written by the pair pass), so only
+/// the rolling torque, not zeroed, needs the flag; adding a zero leaves every sum as it was (the
+/// sums never hold -0.0 here). The flags are compile-time, so the loop carries no test of them.
+#[inline(always)]
+fn gather_pair_forces<const ROT: bool, const ROLL: bool>(
+    entries: &[u32],
+    pf: &[PairForce],
+    pr: &[DVec3],
+    active: &[bool],
+    r: f64,
+) -> (DVec3, DVec3) {
+    let (mut f, mut t) = (DVec3::ZERO, DVec3::ZERO);
+    let neg_r = -r;
+    for &entry in entries {
+        let k = (entry >> 1) as usize;
+        if ROLL && !active[k] {
+            continue;
+        }
+        let p = &pf[k];
+        // +1 when the grain is the pair's i, -1 when it is j, without a branch on the side
+        // (x + (-1) y == x - y exactly, so the sums are those of separate add and subtract
+        // branches).
+        let sign = f64::from_bits(1.0f64.to_bits() | (u64::from(entry & 1) << 63));
+        f += sign * p.f;
+        if ROLL {
+            t += neg_r * p.nxf + sign * pr[k];
+        } else if ROT {
+            t += neg_r * p.nxf;
+        }
+    }
+    (f, t)
 }
 
 fn sliding_event(s: &WallContact, g: &GrainView, time: f64, rel: DVec3) -> WallContactEvent {
