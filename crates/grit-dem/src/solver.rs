@@ -167,6 +167,10 @@ struct WallCtx {
     all_planes: bool,
     /// Largest plane speed [m/s] (0 without planes).
     max_plane_speed: f64,
+    /// When every plane's normal is exactly +-x, +-y or +-z: per axis, the largest offset of
+    /// the planes facing + and the largest facing - (-infinity where none), so "farther than
+    /// `far` inside every face" is six subtractions and compares (see `inside_axis_planes`).
+    axis_offsets: Option<[[f64; 3]; 2]>,
 }
 
 /// A plane wall reduced to what the free-flight test needs.
@@ -201,12 +205,47 @@ impl WallCtx {
             .collect::<Vec<_>>();
         let all_planes = planes.len() == unit_walls.len();
         let max_plane_speed = planes.iter().map(|p| p.speed).fold(0.0, f64::max);
+        let mut axis = [[f64::NEG_INFINITY; 3]; 2];
+        let mut aligned = all_planes;
+        for p in &planes {
+            let n = p.normal;
+            let k = match (n.x.abs() == 1.0, n.y.abs() == 1.0, n.z.abs() == 1.0) {
+                (true, false, false) if n.y == 0.0 && n.z == 0.0 => 0,
+                (false, true, false) if n.x == 0.0 && n.z == 0.0 => 1,
+                (false, false, true) if n.x == 0.0 && n.y == 0.0 => 2,
+                _ => {
+                    aligned = false;
+                    break;
+                }
+            };
+            let side = usize::from(n[k] < 0.0);
+            axis[side][k] = axis[side][k].max(p.offset);
+        }
         Self {
             plane_speed,
             planes,
             all_planes,
             max_plane_speed,
+            axis_offsets: aligned.then_some(axis),
         }
+    }
+
+    /// True when `x` [m] is at least `far` [m] inside every plane, each plane's signed distance
+    /// x.n - offset computed exactly as the general test does (for n = +-e_k, x.n is +-x_k
+    /// exactly, and x_k - offset falls as the offset grows, so the largest offset per side
+    /// decides). False also when the planes are not all axis-aligned (the caller then tests
+    /// each face).
+    #[inline(always)]
+    fn inside_axis_planes(&self, x: DVec3, far: f64) -> bool {
+        let Some([pos, neg]) = self.axis_offsets else {
+            return false;
+        };
+        (x.x - pos[0] >= far)
+            & (x.y - pos[1] >= far)
+            & (x.z - pos[2] >= far)
+            & (-x.x - neg[0] >= far)
+            & (-x.y - neg[1] >= far)
+            & (-x.z - neg[2] >= far)
     }
 }
 
@@ -1102,22 +1141,25 @@ impl DemSolver {
                 let l1 = |a: DVec3| a.x.abs() + a.y.abs() + a.z.abs();
                 let bound = (l1(v) + l1(a_other) * dt + ctx.max_plane_speed) * dt * 1.000_001;
                 let far = r + 1e-12 * r + bound;
-                ctx.planes.iter().all(|p| {
-                    let s = x.dot(p.normal) - p.offset;
-                    if s >= far {
-                        return true;
-                    }
-                    // The step moves the centre along the normal by (v.n + a.n dt) dt: bound
-                    // the motion towards each face by its approaching parts.
-                    let (vn, an) = (v.dot(p.normal), a_other.dot(p.normal));
-                    let margin = r + 1e-12 * r;
-                    let toward = ((-vn).max(0.0) + (-an).max(0.0) * dt + p.speed) * dt * 1.000_001;
-                    s >= margin + toward
-                        || (p.thickness >= 0.0 && {
-                            let away = (vn.max(0.0) + an.max(0.0) * dt + p.speed) * dt * 1.000_001;
-                            -p.thickness - s >= margin + away
-                        })
-                })
+                ctx.inside_axis_planes(x, far)
+                    || ctx.planes.iter().all(|p| {
+                        let s = x.dot(p.normal) - p.offset;
+                        if s >= far {
+                            return true;
+                        }
+                        // The step moves the centre along the normal by (v.n + a.n dt) dt: bound
+                        // the motion towards each face by its approaching parts.
+                        let (vn, an) = (v.dot(p.normal), a_other.dot(p.normal));
+                        let margin = r + 1e-12 * r;
+                        let toward =
+                            ((-vn).max(0.0) + (-an).max(0.0) * dt + p.speed) * dt * 1.000_001;
+                        s >= margin + toward
+                            || (p.thickness >= 0.0 && {
+                                let away =
+                                    (vn.max(0.0) + an.max(0.0) * dt + p.speed) * dt * 1.000_001;
+                                -p.thickness - s >= margin + away
+                            })
+                    })
             } else {
                 walls
                     .iter()
@@ -1464,4 +1506,53 @@ fn push_end_events(
     let mut end = sliding_event(s, g, now, rel);
     end.kind = WallEventKind::End;
     events.push(end);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SplitMix64;
+    use crate::wall::PlaneWall;
+
+    /// The six-compare test of axis-aligned planes is the per-face test "x.n - offset >= far
+    /// for every plane", decision for decision (random points and margins around a box with a
+    /// doubled face), and is never used for a tilted plane.
+    #[test]
+    fn axis_plane_test_equals_the_per_face_test() {
+        let (lo, hi) = (DVec3::new(-0.1, 0.0, 0.2), DVec3::new(0.3, 0.05, 0.9));
+        let mut walls: Vec<WallRef> = [
+            (lo, DVec3::Z),
+            (lo, DVec3::X),
+            (lo, DVec3::Y),
+            (hi, -DVec3::X),
+            (hi, -DVec3::Y),
+            (hi, -DVec3::Z),
+            (hi - DVec3::splat(0.01), -DVec3::Z),
+        ]
+        .into_iter()
+        .map(|(p, n)| WallRef::Plane(PlaneWall::half_space(p, n, 0)).with_unit_normal())
+        .collect();
+        let ctx = WallCtx::new(&walls);
+        assert!(ctx.axis_offsets.is_some());
+        let mut rng = SplitMix64::new(11);
+        let (mut inside, mut outside) = (0, 0);
+        for _ in 0..20_000 {
+            let u = DVec3::new(rng.uniform(), rng.uniform(), rng.uniform());
+            let x = lo - DVec3::splat(0.02) + u * (hi - lo + DVec3::splat(0.04));
+            let far = 0.03 * rng.uniform();
+            let want = ctx.planes.iter().all(|p| x.dot(p.normal) - p.offset >= far);
+            assert_eq!(ctx.inside_axis_planes(x, far), want, "x {x} far {far}");
+            if want {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+        assert!(inside > 1000 && outside > 1000, "{inside} / {outside}");
+        walls.push(
+            WallRef::Plane(PlaneWall::half_space(lo, DVec3::new(1.0, 1.0, 0.0), 0))
+                .with_unit_normal(),
+        );
+        assert!(WallCtx::new(&walls).axis_offsets.is_none());
+    }
 }
