@@ -447,7 +447,12 @@ impl DemSolver {
         &self.materials
     }
 
+    #[inline(always)]
     fn props(&self, a: u16, b: u16) -> PairProps {
+        // One material (the common case): no index arithmetic or bounds check per contact.
+        if let [only] = self.pair_props.as_slice() {
+            return *only;
+        }
         self.pair_props[a as usize * self.materials.len() + b as usize]
     }
 
@@ -555,6 +560,11 @@ impl DemSolver {
     fn rayleigh_pair(&self, g: &PairGrains, i: usize, j: usize) -> f64 {
         if self.config.rayleigh_fraction.is_none() {
             return f64::INFINITY;
+        }
+        // One material: min(c r_i, c r_j) = c min(r_i, r_j) bit for bit (c > 0, and rounding
+        // is monotone), without the two table look-ups.
+        if let [c] = self.rayleigh_per_radius.as_slice() {
+            return *c * g.radius[i].min(g.radius[j]);
         }
         (self.rayleigh_per_radius[g.material[i] as usize] * g.radius[i])
             .min(self.rayleigh_per_radius[g.material[j] as usize] * g.radius[j])
