@@ -661,7 +661,7 @@ impl DemSolver {
         let mut pair_force = std::mem::take(&mut self.pair_force);
         let mut pair_roll = std::mem::take(&mut self.pair_roll);
         let x10 = (dt / (self.config.contact_time_fraction * CONTACT_TIME_COEFF)).powi(10);
-        let (q_min, tr_min, touching, impacts) = {
+        let (q_min, tr_min, touching, impacts, any_local) = {
             let this = &*self;
             let g = &*grains;
             // The extra histories (onset speed, Thornton-Ning maxima) only where kept.
@@ -670,7 +670,7 @@ impl DemSolver {
             } else {
                 (0..np.div_ceil(PAIR_CHUNK)).map(|_| None).collect()
             };
-            let parts: Vec<(Q2, f64, usize, Vec<u32>)> = next_state
+            let parts: Vec<(Q2, f64, usize, Vec<u32>, bool)> = next_state
                 .xi
                 .par_chunks_mut(PAIR_CHUNK)
                 .zip(extra.par_iter_mut())
@@ -692,7 +692,7 @@ impl DemSolver {
                         .zip(&p.active[lo..hi])
                         .zip(&p.local[lo..hi])
                         .zip(&p.state.xi[lo..hi]);
-                    let mut acc = (Q2::NONE, f64::INFINITY, 0usize, Vec::new());
+                    let mut acc = (Q2::NONE, f64::INFINITY, 0usize, Vec::new(), false);
                     let outs = xc.iter_mut().zip(fc).zip(ac).zip(rc);
                     for (o, ((((xi, pf), act), roll), ((((&i, &j), &was), &local), old_xi))) in
                         outs.zip(slots).enumerate()
@@ -712,16 +712,19 @@ impl DemSolver {
                         if r.impact {
                             acc.3.push((lo + o) as u32);
                         }
+                        // Any pair flagged local (was `local.iter().any()`, a pass of its own).
+                        acc.4 |= local;
                     }
                     acc
                 })
                 .collect();
-            let mut total = (Q2::NONE, f64::INFINITY, 0usize, Vec::new());
-            for (q, tr, t, mut imp) in parts {
+            let mut total = (Q2::NONE, f64::INFINITY, 0usize, Vec::new(), false);
+            for (q, tr, t, mut imp, loc) in parts {
                 total.0 = total.0.min(q);
                 total.1 = total.1.min(tr);
                 total.2 += t;
                 total.3.append(&mut imp);
+                total.4 |= loc;
             }
             total
         };
@@ -877,7 +880,6 @@ impl DemSolver {
         }
         // Impact pass: the predicted impacts' grains, sub-stepped on their own (sequential).
         let mut impact_substeps = 0;
-        let any_local = self.pairs.local.iter().any(|&b| b);
         let outcome = if impact_set.is_empty() {
             Ok(None)
         } else {
