@@ -15,8 +15,9 @@ use crate::pair_history::PairHistory;
 use glam::DVec3;
 use rayon::prelude::*;
 
-/// Grains per work item of the rebuild (fixed, so the output order never depends on threads).
-const REBUILD_CHUNK: usize = 2048;
+/// Grains per work item of the per-step scan (fixed, so the reduction order never depends on
+/// threads).
+const SCAN_CHUNK: usize = 2048;
 
 /// Candidate pairs with their contact histories.
 #[derive(Debug, Clone, Default)]
@@ -91,11 +92,11 @@ impl PairList {
         let built = self.built_at.len() == n;
         let per_grain = self.reach.len() == n;
         let half = 0.5 * skin;
-        let parts: Vec<(bool, f64, bool)> = (0..n.div_ceil(REBUILD_CHUNK))
+        let parts: Vec<(bool, f64, bool)> = (0..n.div_ceil(SCAN_CHUNK))
             .into_par_iter()
             .map(|c| {
-                let lo = c * REBUILD_CHUNK;
-                let hi = (lo + REBUILD_CHUNK).min(n);
+                let lo = c * SCAN_CHUNK;
+                let hi = (lo + SCAN_CHUNK).min(n);
                 let g = ScanChunk {
                     radius: &grains.radius[lo..hi],
                     mass: &grains.mass[lo..hi],
