@@ -450,6 +450,7 @@ fn run_one(
         particle_steps,
         load: load_average(),
         force_x: report.summary.body_force.x,
+        jet_flow: world.jets().first().map_or(1.0, |j| j.flow_fraction()),
         wear,
         impacts: report.summary.impacts,
         hit_share: report.summary.hit_share,
@@ -492,7 +493,7 @@ fn main() -> Result<(), String> {
                 .unwrap_or(f64::NAN);
         }
         println!(
-            "{label}: {} particles, {} steps, wall {:.1} s, CPU {:.1} s, {:.3e} particle-steps per CPU s, load {:.2}, force {:.2} N, impacts {}, through bucket {}",
+            "{label}: {} particles, {} steps, wall {:.1} s, CPU {:.1} s, {:.3e} particle-steps per CPU s, load {:.2}, force {:.2} N, jet flow {:.4} of nominal, impacts {}, through bucket {}",
             row.particles,
             row.steps,
             row.wall_s,
@@ -500,6 +501,7 @@ fn main() -> Result<(), String> {
             row.rate_cpu(),
             row.load,
             row.force_x,
+            row.jet_flow,
             row.impacts,
             row.through_body
         );

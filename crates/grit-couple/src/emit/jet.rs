@@ -178,6 +178,14 @@ impl JetEmitter {
         self.offsets.len() as f64 * self.spacing * self.spacing
     }
 
+    /// Effective area over the nozzle's area pi d^2 / 4 [-]: the concentric-ring packing
+    /// (`disc_packing.rs`) keeps only rings whose cells lie inside the nozzle, so the jet carries
+    /// this fraction of the nominal flow (measured: 0.57 at d / dx = 6.7, 0.81 at 10, 0.95 at
+    /// 13.3). Forces and wear scale with it; divide by it to compare resolutions.
+    pub fn flow_fraction(&self) -> f64 {
+        self.effective_area() / (std::f64::consts::PI * self.radius * self.radius)
+    }
+
     /// Fluid mass flow rate rho A V [kg/s] while open.
     pub fn mass_flow_rate(&self) -> f64 {
         self.fluid_density * self.effective_area() * self.speed
@@ -306,6 +314,21 @@ mod tests {
             grain_volume_fraction: 0.0015,
             parcel_weight: 1.0,
         }
+    }
+
+    /// The flow fraction is the ring packing's area over pi d^2 / 4: a 10 mm nozzle at 1 mm
+    /// holds the centre and rings 1-4 (1 + 6 + 13 + 19 + 25 = 64 particles, cells reaching
+    /// 4.5 mm), so 64 dx^2 / (25 pi dx^2) = 0.8149; at 0.75 mm, rings 1-6 (133 particles).
+    #[test]
+    fn flow_fraction_is_the_packed_share_of_the_nozzle() {
+        for (dx, n) in [(1e-3, 64usize), (0.75e-3, 133)] {
+            let jet = JetEmitter::new(&spec(), dx, 1000.0, None, 1).unwrap();
+            assert_eq!(jet.particles_per_layer(), n);
+            let expect = n as f64 * dx * dx / (std::f64::consts::PI * 0.25e-4);
+            assert!((jet.flow_fraction() - expect).abs() < 1e-12, "{dx}");
+        }
+        let jet = JetEmitter::new(&spec(), 1e-3, 1000.0, None, 1).unwrap();
+        assert!((jet.flow_fraction() - 64.0 / (25.0 * std::f64::consts::PI)).abs() < 1e-12);
     }
 
     fn grains() -> JetGrains {

@@ -190,6 +190,11 @@ impl World {
         &self.bodies
     }
 
+    /// The jet emitters, in the scene's order.
+    pub fn jets(&self) -> &[JetEmitter] {
+        &self.jets
+    }
+
     /// Impacts of the last step, as (body index, impact).
     pub fn last_impacts(&self) -> &[(usize, Impact)] {
         &self.impacts

@@ -43,6 +43,10 @@ pub struct ResolutionRow {
     pub load: f64,
     /// Mean fluid force on the body along the jet over the second half of the run [N].
     pub force_x: f64,
+    /// The jet's emitted flow over its nominal flow rho (pi d^2 / 4) V [-] (grit-couple
+    /// `JetEmitter::flow_fraction`): the ring packing delivers a resolution-dependent share of
+    /// the nozzle's area, so forces and wear are also compared per unit of it; 1 without a jet.
+    pub jet_flow: f64,
     /// Removed volume per model [m^3], as (label, volume).
     pub wear: Vec<(String, f64)>,
     /// Simulated impacts on the body.
@@ -65,6 +69,8 @@ impl ResolutionRow {
     }
 
     /// The observables compared between resolutions, as (name, unit, value).
+    /// `jet_flow` and, after the raw force, wear and impacts, the force and the wear totals
+    /// divided by it (`*_per_flow`: the values at the nominal jet flow).
     pub fn observables(&self) -> Vec<(String, &'static str, f64)> {
         let mut v = vec![("force_x".to_string(), "N", self.force_x)];
         v.extend(
@@ -74,6 +80,13 @@ impl ResolutionRow {
         );
         v.push(("impacts".into(), "1", self.impacts as f64));
         v.push(("hit_share".into(), "1", self.hit_share));
+        v.push(("jet_flow".into(), "1", self.jet_flow));
+        v.push(("force_x_per_flow".into(), "N", self.force_x / self.jet_flow));
+        v.extend(
+            self.wear
+                .iter()
+                .map(|(l, w)| (format!("wear_{l}_per_flow"), "m^3", *w / self.jet_flow)),
+        );
         v
     }
 }
@@ -311,6 +324,7 @@ mod tests {
             particle_steps: 8.0e4,
             load: 1.0,
             force_x: force,
+            jet_flow: 1.0,
             wear: vec![("finnie".into(), wear)],
             impacts: 100,
             hit_share: 0.5,
@@ -329,6 +343,22 @@ mod tests {
         assert_eq!(c[2].1, 0.0);
         assert!((a.rate_cpu() - 2.0e4).abs() < 1e-9);
         assert!((a.rate_wall() - 4.0e4).abs() < 1e-9);
+    }
+
+    /// Two resolutions whose jets carry 0.8 and 1.0 of the nominal flow, with force and wear
+    /// proportional to it: the raw values differ by 20 %, the per-flow values not at all.
+    #[test]
+    fn per_flow_values_remove_the_jet_flow_difference() {
+        let mut a = row("coarse", 1.5e-3, 40.0, 1.0e-12);
+        a.jet_flow = 0.8;
+        let b = row("fine", 1.0e-3, 50.0, 1.25e-12);
+        let c = relative_changes(&a, &b);
+        let get = |n: &str| c.iter().find(|(k, _)| k == n).unwrap().1;
+        assert!((get("force_x") - 0.2).abs() < 1e-12);
+        assert!((get("wear_finnie") - 0.2).abs() < 1e-12);
+        assert!((get("jet_flow") - 0.2).abs() < 1e-12);
+        assert!(get("force_x_per_flow").abs() < 1e-12);
+        assert!(get("wear_finnie_per_flow").abs() < 1e-12);
     }
 
     #[test]
