@@ -15,35 +15,16 @@
 //! the plane; expected count of steps behind it: zero. With the disc patch the three corner
 //! cases failed (every step behind).
 
-use glam::DVec3;
+mod common;
+
 use grit_sph::*;
 
 /// Steps (of `steps`) after which the particle, started at barycentric coordinates `bary`
 /// 0.01 dx in front of the triangle and moving into it at 50 m/s, lies behind its plane.
 fn steps_behind(bary: [f64; 3], steps: usize) -> usize {
     let dx = 1.5e-3;
-    let phase = FluidPhase::tait_water(150.0, 0.0, 0.0);
-    let domain = Domain {
-        min: DVec3::splat(-0.05),
-        max: DVec3::splat(0.05),
-        periodic: [false; 3],
-    };
-    let mut settings = SphSettings::new(dx, phase, domain);
-    settings.gravity = DVec3::ZERO;
-    let mut solver = SphSolver::new(settings).unwrap();
-    // Triangle 2671 of the runner's bucket (body frame, mm), shifted to the origin.
-    let c = [
-        DVec3::new(1.8235537190082645, 11.781818181818183, 11.0),
-        DVec3::new(0.7735537190082634, 11.781818181818183, 12.0),
-        DVec3::new(0.0, 13.090909090909092, 12.0),
-    ];
-    let centre = (c[0] + c[1] + c[2]) / 3.0;
-    let v: Vec<DVec3> = c.iter().map(|p| (*p - centre) * 1e-3).collect();
-    let model = WallModel::MonaghanKajtar { strength: 1e-30 };
-    let mut walls = vec![WallSet::from_triangles(&v, &[[0, 1, 2]], dx, 1, model).unwrap()];
-    let n = walls[0].normal[0];
-    let samples = walls[0].depth.iter().filter(|d| **d <= 0.5 * dx).count();
-    assert_eq!(samples, 1, "a sliver below dx^2 gets one surface sample");
+    let mut solver = common::lone_particle_solver(dx, 150.0, 0.05);
+    let (mut walls, v, n) = common::sliver_wall(dx);
     let p0 = v[0] * bary[0] + v[1] * bary[1] + v[2] * bary[2] + n * (0.01 * dx);
     let mut fluid = Fluid::new();
     let m = solver.particle_mass(0);
@@ -85,41 +66,24 @@ fn a_wall_at_rest_stops_particles_at_the_corners_of_a_sliver() {
 /// the midpoint of the long edge (in the plane), 0.01 dx in front of it, moving into it.
 #[test]
 fn beside_a_triangle_the_guard_does_not_act() {
-    let behind = {
-        let dx = 1.5e-3;
-        let phase = FluidPhase::tait_water(150.0, 0.0, 0.0);
-        let domain = Domain {
-            min: DVec3::splat(-0.05),
-            max: DVec3::splat(0.05),
-            periodic: [false; 3],
-        };
-        let mut settings = SphSettings::new(dx, phase, domain);
-        settings.gravity = DVec3::ZERO;
-        let mut solver = SphSolver::new(settings).unwrap();
-        let c = [
-            DVec3::new(1.8235537190082645, 11.781818181818183, 11.0),
-            DVec3::new(0.7735537190082634, 11.781818181818183, 12.0),
-            DVec3::new(0.0, 13.090909090909092, 12.0),
-        ];
-        let centre = (c[0] + c[1] + c[2]) / 3.0;
-        let v: Vec<DVec3> = c.iter().map(|p| (*p - centre) * 1e-3).collect();
-        let model = WallModel::MonaghanKajtar { strength: 1e-30 };
-        let mut walls = vec![WallSet::from_triangles(&v, &[[0, 1, 2]], dx, 1, model).unwrap()];
-        let n = walls[0].normal[0];
-        // Long edge v[0] -> v[2]; outward in-plane direction away from v[1].
-        let mid = 0.5 * (v[0] + v[2]);
-        let along = (v[2] - v[0]).normalize();
-        let mut out = mid - v[1];
-        out = (out - along * out.dot(along)).normalize();
-        assert!(mid.length() < 0.75 * dx - 0.2 * dx, "inside the old disc");
-        let p0 = mid + out * (0.2 * dx) + n * (0.01 * dx);
-        let mut fluid = Fluid::new();
-        let m = solver.particle_mass(0);
-        fluid.push(p0, -n * 50.0, 1000.0, m, 0);
-        let (dt, _) = solver.stable_dt(&fluid);
-        let report = solver.step(&mut fluid, &mut walls, None, dt).unwrap();
-        assert_eq!(report.guarded, 0, "no steel behind the plane there");
-        fluid.position[0].dot(n) < 0.0
-    };
-    assert!(behind, "the particle passed the plane beside the triangle");
+    let dx = 1.5e-3;
+    let mut solver = common::lone_particle_solver(dx, 150.0, 0.05);
+    let (mut walls, v, n) = common::sliver_wall(dx);
+    // Long edge v[0] -> v[2]; outward in-plane direction away from v[1].
+    let mid = 0.5 * (v[0] + v[2]);
+    let along = (v[2] - v[0]).normalize();
+    let mut out = mid - v[1];
+    out = (out - along * out.dot(along)).normalize();
+    assert!(mid.length() < 0.75 * dx - 0.2 * dx, "inside the old disc");
+    let p0 = mid + out * (0.2 * dx) + n * (0.01 * dx);
+    let mut fluid = Fluid::new();
+    let m = solver.particle_mass(0);
+    fluid.push(p0, -n * 50.0, 1000.0, m, 0);
+    let (dt, _) = solver.stable_dt(&fluid);
+    let report = solver.step(&mut fluid, &mut walls, None, dt).unwrap();
+    assert_eq!(report.guarded, 0, "no steel behind the plane there");
+    assert!(
+        fluid.position[0].dot(n) < 0.0,
+        "the particle passed the plane beside the triangle"
+    );
 }

@@ -14,6 +14,8 @@
 //! step the particle lies on the wet side of the triangle's plane; expected count of steps
 //! behind it: zero.
 
+mod common;
+
 use glam::{DQuat, DVec3};
 use grit_sph::*;
 
@@ -21,28 +23,8 @@ use grit_sph::*;
 /// (inside the triangle) 0.01 dx in front of it, lies behind the triangle's plane.
 fn particle_at_sliver_corner(bary: [f64; 3], steps: usize) -> usize {
     let dx = 1.5e-3;
-    let phase = FluidPhase::tait_water(150.0, 0.0, 0.0);
-    let domain = Domain {
-        min: DVec3::splat(-0.05),
-        max: DVec3::splat(0.05),
-        periodic: [false; 3],
-    };
-    let mut settings = SphSettings::new(dx, phase, domain);
-    settings.gravity = DVec3::ZERO;
-    let mut solver = SphSolver::new(settings).unwrap();
-    // Triangle 2671 of the runner's bucket (body frame, mm), shifted to the origin.
-    let c = [
-        DVec3::new(1.8235537190082645, 11.781818181818183, 11.0),
-        DVec3::new(0.7735537190082634, 11.781818181818183, 12.0),
-        DVec3::new(0.0, 13.090909090909092, 12.0),
-    ];
-    let centre = (c[0] + c[1] + c[2]) / 3.0;
-    let v: Vec<DVec3> = c.iter().map(|p| (*p - centre) * 1e-3).collect();
-    let model = WallModel::MonaghanKajtar { strength: 1e-30 };
-    let mut walls = vec![WallSet::from_triangles(&v, &[[0, 1, 2]], dx, 1, model).unwrap()];
-    let n = walls[0].normal[0];
-    let samples = walls[0].depth.iter().filter(|d| **d <= 0.5 * dx).count();
-    assert_eq!(samples, 1, "a sliver below dx^2 gets one surface sample");
+    let mut solver = common::lone_particle_solver(dx, 150.0, 0.05);
+    let (mut walls, v, n) = common::sliver_wall(dx);
     let speed = 14.0;
     let vel = n * speed;
     walls[0].set_rigid_motion(DQuat::IDENTITY, DVec3::ZERO, vel, DVec3::ZERO);
