@@ -65,6 +65,10 @@ pub struct DerivedNumbers {
     pub grains_emitted: u64,
     /// Upper bound of the particles present at once (initial + emitted).
     pub peak_particles: u64,
+    /// Per jet, in the scene's order: the emitted flow over the nominal rho (pi d^2 / 4) V [-]
+    /// (`JetEmitter::flow_fraction`: the ring packing keeps only rings whose cells lie inside
+    /// the nozzle; 0.815 for a 10 mm jet at 1 mm).
+    pub jet_flow: Vec<f64>,
     /// Every applicable time-step limit.
     pub dt_limits: Vec<DtLimit>,
     /// The fluid step (smallest fluid limit) [s].
@@ -175,6 +179,10 @@ impl Scene {
             }
             for (_, jet) in self.jets() {
                 let n_disc = disc_offsets(jet.diameter, fluid.spacing).len() as u64;
+                out.jet_flow.push(
+                    n_disc as f64 * fluid.spacing * fluid.spacing
+                        / (0.25 * std::f64::consts::PI * jet.diameter * jet.diameter),
+                );
                 let open = (jet.stop.min(self.end_time) - jet.start).max(0.0);
                 let layers = (open * jet.speed / fluid.spacing).floor().max(0.0) as u64;
                 out.fluid_emitted += n_disc * layers;

@@ -41,6 +41,12 @@ pub fn check(path: &Path) -> Result<String, CliError> {
         d.grains_initial, d.grains_emitted
     );
     let _ = writeln!(out, "  peak particles        {}", d.peak_particles);
+    for (k, f) in d.jet_flow.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "  jet {k} flow            {f:.4} of rho (pi d^2/4) V (the nozzle's ring packing at this spacing)"
+        );
+    }
     for limit in &d.dt_limits {
         let _ = writeln!(
             out,
