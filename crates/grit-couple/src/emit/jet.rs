@@ -181,7 +181,8 @@ impl JetEmitter {
     /// Effective area over the nozzle's area pi d^2 / 4 [-]: the concentric-ring packing
     /// (`disc_packing.rs`) keeps only rings whose cells lie inside the nozzle, so the jet carries
     /// this fraction of the nominal flow (measured: 0.57 at d / dx = 6.7, 0.81 at 10, 0.95 at
-    /// 13.3). Forces and wear scale with it; divide by it to compare resolutions.
+    /// 13.3). The force on a body scales with it; the wear does not (it depends on the jet's
+    /// diameter, docs/VALIDATION.md, Pelton "Speed against error").
     pub fn flow_fraction(&self) -> f64 {
         self.effective_area() / (std::f64::consts::PI * self.radius * self.radius)
     }

@@ -45,7 +45,7 @@ pub struct ResolutionRow {
     pub force_x: f64,
     /// The jet's emitted flow over its nominal flow rho (pi d^2 / 4) V [-] (grit-couple
     /// `JetEmitter::flow_fraction`): the ring packing delivers a resolution-dependent share of
-    /// the nozzle's area, so forces and wear are also compared per unit of it; 1 without a jet.
+    /// the nozzle's area, so the force is also compared per unit of it; 1 without a jet.
     pub jet_flow: f64,
     /// Removed volume per model [m^3], as (label, volume).
     pub wear: Vec<(String, f64)>,
@@ -69,8 +69,11 @@ impl ResolutionRow {
     }
 
     /// The observables compared between resolutions, as (name, unit, value).
-    /// `jet_flow` and, after the raw force, wear and impacts, the force and the wear totals
-    /// divided by it (`*_per_flow`: the values at the nominal jet flow).
+    /// After the raw force, wear and impacts: `jet_flow` and the force divided by it
+    /// (`force_x_per_flow`, the force at the nominal jet flow). The wear is not divided: it
+    /// depends on the jet's diameter, not only on its flow (measured: two jets of 0.753 and
+    /// 1.0 of the nominal flow at one spacing differ by 19-33 % in wear per flow, 1 % in force
+    /// per flow; docs/VALIDATION.md).
     pub fn observables(&self) -> Vec<(String, &'static str, f64)> {
         let mut v = vec![("force_x".to_string(), "N", self.force_x)];
         v.extend(
@@ -82,11 +85,6 @@ impl ResolutionRow {
         v.push(("hit_share".into(), "1", self.hit_share));
         v.push(("jet_flow".into(), "1", self.jet_flow));
         v.push(("force_x_per_flow".into(), "N", self.force_x / self.jet_flow));
-        v.extend(
-            self.wear
-                .iter()
-                .map(|(l, w)| (format!("wear_{l}_per_flow"), "m^3", *w / self.jet_flow)),
-        );
         v
     }
 }
@@ -345,10 +343,10 @@ mod tests {
         assert!((a.rate_wall() - 4.0e4).abs() < 1e-9);
     }
 
-    /// Two resolutions whose jets carry 0.8 and 1.0 of the nominal flow, with force and wear
-    /// proportional to it: the raw values differ by 20 %, the per-flow values not at all.
+    /// Two resolutions whose jets carry 0.8 and 1.0 of the nominal flow, with a force
+    /// proportional to it: the raw force differs by 20 %, the per-flow force not at all.
     #[test]
-    fn per_flow_values_remove_the_jet_flow_difference() {
+    fn per_flow_force_removes_the_jet_flow_difference() {
         let mut a = row("coarse", 1.5e-3, 40.0, 1.0e-12);
         a.jet_flow = 0.8;
         let b = row("fine", 1.0e-3, 50.0, 1.25e-12);
@@ -358,7 +356,7 @@ mod tests {
         assert!((get("wear_finnie") - 0.2).abs() < 1e-12);
         assert!((get("jet_flow") - 0.2).abs() < 1e-12);
         assert!(get("force_x_per_flow").abs() < 1e-12);
-        assert!(get("wear_finnie_per_flow").abs() < 1e-12);
+        assert!(c.iter().all(|(k, _)| k != "wear_finnie_per_flow"));
     }
 
     #[test]
