@@ -43,17 +43,7 @@ fn steps_behind(bary: [f64; 3], steps: usize) -> usize {
 #[test]
 fn a_wall_at_rest_stops_particles_at_the_corners_of_a_sliver() {
     // Near each corner (0.97 of the way: 1.19-1.23 mm from the centroid) and at the centroid.
-    let near = |k: usize| {
-        let mut b = [0.015; 3];
-        b[k] = 0.97;
-        b
-    };
-    for (label, bary) in [
-        ("centroid", [1.0 / 3.0; 3]),
-        ("corner 0", near(0)),
-        ("corner 1", near(1)),
-        ("corner 2", near(2)),
-    ] {
+    for (label, bary) in common::centroid_and_corners() {
         let behind = steps_behind(bary, 20);
         println!("{label}: steps behind the triangle {behind} of 20");
         assert_eq!(behind, 0, "{label}: the particle went through the triangle");

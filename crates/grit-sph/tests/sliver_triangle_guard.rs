@@ -49,17 +49,7 @@ fn particle_at_sliver_corner(bary: [f64; 3], steps: usize) -> usize {
 fn an_advancing_sliver_triangle_pushes_particles_at_its_corners() {
     // Near each corner (0.955 of the way from the centroid: 1.15-1.21 mm from it) and at the
     // centroid.
-    let near = |k: usize| {
-        let mut b = [0.015; 3];
-        b[k] = 0.97;
-        b
-    };
-    for (label, bary) in [
-        ("centroid", [1.0 / 3.0; 3]),
-        ("corner 0", near(0)),
-        ("corner 1", near(1)),
-        ("corner 2", near(2)),
-    ] {
+    for (label, bary) in common::centroid_and_corners() {
         let behind = particle_at_sliver_corner(bary, 60);
         println!("{label}: steps behind the triangle {behind} of 60");
         assert_eq!(behind, 0, "{label}: the particle went through the triangle");

@@ -41,3 +41,19 @@ pub fn sliver_wall(dx: f64) -> (Vec<WallSet>, Vec<DVec3>, DVec3) {
     assert_eq!(samples, 1, "a sliver below dx^2 gets one surface sample");
     (walls, v, n)
 }
+
+/// Barycentric start points on a triangle: its centroid and one point near each corner (0.97 of
+/// the way to it, 0.015 towards each other corner), labelled.
+pub fn centroid_and_corners() -> [(&'static str, [f64; 3]); 4] {
+    let near = |k: usize| {
+        let mut b = [0.015; 3];
+        b[k] = 0.97;
+        b
+    };
+    [
+        ("centroid", [1.0 / 3.0; 3]),
+        ("corner 0", near(0)),
+        ("corner 1", near(1)),
+        ("corner 2", near(2)),
+    ]
+}
