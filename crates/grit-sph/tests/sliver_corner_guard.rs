@@ -7,13 +7,13 @@
 //! (`wall_guard.rs`), which tiles the mesh.
 //!
 //! Set-up (kinematics only, exact check): triangle 2671 of the Pelton runner's bucket (edges
-//! 1.45 / 1.52 / 2.46 mm) at dx = 1.5 mm: one sample at the centroid, corners 1.27 mm from it,
-//! beyond the 1.125 mm disc. A lone particle (no neighbours, zero pressure, a negligible
+//! 1.45 / 1.52 / 2.46 mm) at dx = 1.5 mm: one sample at the centroid, corners 0 and 2 at 1.25
+//! and 1.27 mm from it, beyond the 1.125 mm disc (corner 1 at 0.56 mm, inside it). A lone particle (no neighbours, zero pressure, a negligible
 //! Monaghan-Kajtar strength: the guard is the only wall force) starts 0.01 dx in front of the
 //! plane near each corner and at the centroid, moving into the wall at 50 m/s, so its first
 //! drift (about 0.08 dx) crosses the plane. Check: after every step it lies on the wet side of
-//! the plane; expected count of steps behind it: zero. With the disc patch the three corner
-//! cases failed (every step behind).
+//! the plane; expected count of steps behind it: zero. With the disc patch corners 0 and 2
+//! failed (20 of 20 steps behind), corner 1 and the centroid passed.
 
 mod common;
 
@@ -42,7 +42,7 @@ fn steps_behind(bary: [f64; 3], steps: usize) -> usize {
 
 #[test]
 fn a_wall_at_rest_stops_particles_at_the_corners_of_a_sliver() {
-    // Near each corner (0.97 of the way: 1.19-1.23 mm from the centroid) and at the centroid.
+    // Near each corner (1.19 / 0.53 / 1.22 mm from the centroid) and at the centroid.
     for (label, bary) in common::centroid_and_corners() {
         let behind = steps_behind(bary, 20);
         println!("{label}: steps behind the triangle {behind} of 20");

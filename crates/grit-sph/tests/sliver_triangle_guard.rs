@@ -47,7 +47,7 @@ fn particle_at_sliver_corner(bary: [f64; 3], steps: usize) -> usize {
 
 #[test]
 fn an_advancing_sliver_triangle_pushes_particles_at_its_corners() {
-    // Near each corner (0.955 of the way from the centroid: 1.15-1.21 mm from it) and at the
+    // Near each corner (1.19 / 0.53 / 1.22 mm from the centroid) and at the
     // centroid.
     for (label, bary) in common::centroid_and_corners() {
         let behind = particle_at_sliver_corner(bary, 60);
