@@ -2,7 +2,7 @@
 //! counts, sound speed and Mach number, time-step limits and which one binds, a memory estimate.
 
 use crate::emit::diameter::mean_volume;
-use crate::emit::disc_packing::disc_offsets;
+use crate::emit::disc_packing::{disc_offsets, flow_fraction};
 use crate::scene::{BlockContent, Material, Scene, SoundSpeed, TimeStepSpec};
 use grit_dem::hertz::contact_time;
 
@@ -179,10 +179,8 @@ impl Scene {
             }
             for (_, jet) in self.jets() {
                 let n_disc = disc_offsets(jet.diameter, fluid.spacing).len() as u64;
-                out.jet_flow.push(
-                    n_disc as f64 * fluid.spacing * fluid.spacing
-                        / (0.25 * std::f64::consts::PI * jet.diameter * jet.diameter),
-                );
+                out.jet_flow
+                    .push(flow_fraction(jet.diameter, fluid.spacing));
                 let open = (jet.stop.min(self.end_time) - jet.start).max(0.0);
                 let layers = (open * jet.speed / fluid.spacing).floor().max(0.0) as u64;
                 out.fluid_emitted += n_disc * layers;

@@ -29,6 +29,20 @@ pub fn disc_offsets(diameter: f64, dx: f64) -> Vec<(f64, f64)> {
     out
 }
 
+/// Packed area n dx^2 of a disc of DIAMETER `diameter` [m] at spacing `dx` [m] over its area
+/// pi d^2 / 4 [-], the share of a jet's nominal flow that its layers carry: only rings whose
+/// cells lie inside the disc are kept (measured: 0.573 at d / dx = 6.7, 0.815 at 10, 0.953 at
+/// 13.3, 1.0016 at 15). A force on a body scales with it; the wear does not (it depends on the
+/// jet's diameter; docs/VALIDATION.md, Pelton "Speed against error"). 0 for a non-positive
+/// diameter.
+pub fn flow_fraction(diameter: f64, dx: f64) -> f64 {
+    let nominal = 0.25 * std::f64::consts::PI * diameter * diameter;
+    if !(nominal > 0.0) {
+        return 0.0;
+    }
+    disc_offsets(diameter, dx).len() as f64 * dx * dx / nominal
+}
+
 /// Two unit vectors spanning the plane normal to the unit vector `n`, forming a right-handed
 /// frame (e1, e2, n).
 pub fn plane_basis(n: DVec3) -> (DVec3, DVec3) {

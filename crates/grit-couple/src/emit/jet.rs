@@ -16,7 +16,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::diameter::quantile;
-use super::disc_packing::{disc_offsets, plane_basis};
+use super::disc_packing::{disc_offsets, flow_fraction, plane_basis};
 use super::mass_ledger::MassLedger;
 use super::particles::{FluidParticles, GrainParticles};
 use crate::rng::{Stream, uniform};
@@ -178,13 +178,10 @@ impl JetEmitter {
         self.offsets.len() as f64 * self.spacing * self.spacing
     }
 
-    /// Effective area over the nozzle's area pi d^2 / 4 [-]: the concentric-ring packing
-    /// (`disc_packing.rs`) keeps only rings whose cells lie inside the nozzle, so the jet carries
-    /// this fraction of the nominal flow (measured: 0.57 at d / dx = 6.7, 0.81 at 10, 0.95 at
-    /// 13.3). The force on a body scales with it; the wear does not (it depends on the jet's
-    /// diameter, docs/VALIDATION.md, Pelton "Speed against error").
+    /// Share of the nominal flow rho (pi d^2 / 4) V that the jet carries [-]
+    /// (`disc_packing::flow_fraction`, which says why it is below 1).
     pub fn flow_fraction(&self) -> f64 {
-        self.effective_area() / (std::f64::consts::PI * self.radius * self.radius)
+        flow_fraction(2.0 * self.radius, self.spacing)
     }
 
     /// Fluid mass flow rate rho A V [kg/s] while open.
