@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use grit_couple::cone_cup::measured_turning_angle;
-use grit_couple::emit::disc_packing::disc_offsets;
+use grit_couple::emit::disc_packing::packed_area;
 use grit_couple::scene::{
     EmitterSpec, EosChoice, MeshSpec, Scene, SoundSpeed, ViscosityChoice, WallSlip,
 };
@@ -72,7 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let axis = jet.direction.normalize();
     let beta = measured_turning_angle(&cup.triangles(), cup.centre, axis).ok_or("no rim")?;
     let dx = scene.fluid.as_ref().ok_or("no fluid")?.spacing;
-    let q = disc_offsets(jet.diameter, dx).len() as f64 * dx * dx * jet.speed;
+    let q = packed_area(jet.diameter, dx) * jet.speed;
     let (rho, _) = scene.fluid_material().ok_or("no fluid")?;
     let expected = rho * q * jet.speed * (1.0 - beta.to_radians().cos());
     println!("beta {beta:.2} deg, expected force {expected:.5} N");

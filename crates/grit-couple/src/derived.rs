@@ -2,7 +2,7 @@
 //! counts, sound speed and Mach number, time-step limits and which one binds, a memory estimate.
 
 use crate::emit::diameter::mean_volume;
-use crate::emit::disc_packing::{disc_offsets, flow_fraction};
+use crate::emit::disc_packing::{disc_particles, flow_fraction, packed_area};
 use crate::scene::{BlockContent, Material, Scene, SoundSpeed, TimeStepSpec};
 use grit_dem::hertz::contact_time;
 
@@ -66,8 +66,8 @@ pub struct DerivedNumbers {
     /// Upper bound of the particles present at once (initial + emitted).
     pub peak_particles: u64,
     /// Per jet, in the scene's order: the emitted flow over the nominal rho (pi d^2 / 4) V [-]
-    /// (`JetEmitter::flow_fraction`: the ring packing keeps only rings whose cells lie inside
-    /// the nozzle; 0.815 for a 10 mm jet at 1 mm).
+    /// (`JetEmitter::flow_fraction`: 1 to round-off, the ring packing tiles the nozzle; a value
+    /// away from 1 would mean the emitter lost flow).
     pub jet_flow: Vec<f64>,
     /// Every applicable time-step limit.
     pub dt_limits: Vec<DtLimit>,
@@ -178,7 +178,7 @@ impl Scene {
                 }
             }
             for (_, jet) in self.jets() {
-                let n_disc = disc_offsets(jet.diameter, fluid.spacing).len() as u64;
+                let n_disc = disc_particles(jet.diameter, fluid.spacing).len() as u64;
                 out.jet_flow
                     .push(flow_fraction(jet.diameter, fluid.spacing));
                 let open = (jet.stop.min(self.end_time) - jet.start).max(0.0);
@@ -198,7 +198,7 @@ impl Scene {
             let v_grain = mean_volume(&grains.diameter);
             if let Some(dx) = self.fluid.as_ref().map(|f| f.spacing) {
                 for (_, jet) in self.jets() {
-                    let area = disc_offsets(jet.diameter, dx).len() as f64 * dx * dx;
+                    let area = packed_area(jet.diameter, dx);
                     let open = (jet.stop.min(self.end_time) - jet.start).max(0.0);
                     let volume = jet.grain_volume_fraction * area * jet.speed * open;
                     out.grains_emitted += (volume / (jet.parcel_weight * v_grain)).max(0.0) as u64;

@@ -285,15 +285,15 @@ fn derived_numbers_follow_from_the_inputs() {
     assert_eq!(d.binding, Some(grit_couple::derived::DtLimitKind::Cfl));
     assert!(d.grain_substeps > 1);
     // Emitted fluid: disc particles x layers (0.02 s x 10 m/s / 1 mm = 200 layers).
-    let n_disc = grit_couple::emit::disc_packing::disc_offsets(0.01, 1e-3).len() as u64;
+    let n_disc = grit_couple::emit::disc_packing::disc_particles(0.01, 1e-3).len() as u64;
     assert_eq!(d.fluid_emitted, 200 * n_disc);
-    // The 10 mm jet at 1 mm holds 64 particles per layer: 64 dx^2 / (pi (5 mm)^2) = 0.8149 of
-    // the nominal flow (the ring packing keeps rings whose cells lie inside the nozzle).
-    assert_eq!(n_disc, 64);
+    // The 10 mm jet at 1 mm holds five rings of 3 + 9 + 16 + 22 + 28 particles per layer,
+    // whose area shares tile the nozzle: the jet carries its nominal flow.
+    assert_eq!(n_disc, 78);
     assert_eq!(d.jet_flow.len(), 1);
-    assert!((d.jet_flow[0] - 64.0 / (25.0 * std::f64::consts::PI)).abs() < 1e-12);
+    assert!((d.jet_flow[0] - 1.0).abs() < 1e-12);
     // Grains: phi A V t / (w <V_g>), <d^3> of U(0.1, 0.5) mm = 1.56e-11 m^3.
-    let area = n_disc as f64 * 1e-6;
+    let area = std::f64::consts::PI * 0.25e-4;
     let v_g = std::f64::consts::PI / 6.0 * (5e-4f64.powi(4) - 1e-4f64.powi(4)) / (4.0 * 4e-4);
     let expect = 0.0015 * area * 10.0 * 0.02 / (10.0 * v_g);
     assert!(

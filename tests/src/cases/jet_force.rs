@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use glam::DVec3;
-use grit_couple::emit::disc_packing::disc_offsets;
+use grit_couple::emit::disc_packing::packed_area;
 use grit_couple::scene::{JetSpec, Scene};
 use grit_couple::world::World;
 use serde::Deserialize;
@@ -30,14 +30,15 @@ pub struct JetForceParams {
     pub quick: JetForceRun,
 }
 
-/// The jet's effective area n dx^2 [m^2]: the area whose flux the emitter actually emits.
+/// The jet's effective area [m^2]: the area whose flux the emitter actually emits (the
+/// particles' area shares, pi d^2 / 4 to round-off).
 pub fn emitted_area(scene: &Scene, jet: &JetSpec) -> Result<f64, String> {
     let dx = scene
         .fluid
         .as_ref()
         .map(|f| f.spacing)
         .ok_or("the scene needs a fluid")?;
-    Ok(disc_offsets(jet.diameter, dx).len() as f64 * dx * dx)
+    Ok(packed_area(jet.diameter, dx))
 }
 
 /// Runs `run.scene` to its end and returns the fluid force on bodies[0] along `axis` (unit)

@@ -3,8 +3,9 @@
 //!
 //! Layer l leaves the nozzle plane at t_l = start + l dx / V and is placed at
 //! origin + (V (t - t_l)) n when emitted at time t >= t_l, so the emitted column is the plug flow
-//! of speed V regardless of the step size. The mass flux is rho n_disc dx^2 V: the jet's
-//! effective area is n_disc dx^2 ([`JetEmitter::effective_area`]).
+//! of speed V regardless of the step size. Each particle has the mass rho a dx of its share a of
+//! the nozzle area, and the shares tile the nozzle, so the mass flux is rho (pi d^2 / 4) V at
+//! every spacing ([`JetEmitter::effective_area`]).
 //!
 //! Grains: the k-th grain of the jet has DIAMETER quantile(u(seed, k)) and a position in the layer
 //! drawn from the same counter-based generator keyed by k; it is emitted as soon as the grain
@@ -16,7 +17,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::diameter::quantile;
-use super::disc_packing::{disc_offsets, flow_fraction, plane_basis};
+use super::disc_packing::{DiscParticle, disc_particles, plane_basis};
 use super::mass_ledger::MassLedger;
 use super::particles::{FluidParticles, GrainParticles};
 use crate::rng::{Stream, uniform};
@@ -108,7 +109,8 @@ pub struct JetEmitter {
     start: f64,
     stop: f64,
     spacing: f64,
-    offsets: Vec<(f64, f64)>,
+    offsets: Vec<DiscParticle>,
+    area: f64,
     fluid_density: f64,
     grains: Option<JetGrains>,
     seed: u64,
@@ -142,7 +144,7 @@ impl JetEmitter {
                 return Err(EmitError::NotPositive { field, value });
             }
         }
-        let offsets = disc_offsets(spec.diameter, spacing);
+        let offsets = disc_particles(spec.diameter, spacing);
         if offsets.is_empty() {
             return Err(EmitError::TooNarrow {
                 diameter: spec.diameter,
@@ -160,6 +162,7 @@ impl JetEmitter {
             start: spec.start,
             stop: spec.stop,
             spacing,
+            area: offsets.iter().map(|p| p.area).sum(),
             offsets,
             fluid_density,
             grains: grains.filter(|g| g.volume_fraction > 0.0),
@@ -173,15 +176,16 @@ impl JetEmitter {
         self.offsets.len()
     }
 
-    /// Effective jet area n_disc dx^2 [m^2] (the mass flux is rho A V).
+    /// Effective jet area [m^2], the sum of the particles' area shares: pi d^2 / 4 to round-off
+    /// (the mass flux is rho A V).
     pub fn effective_area(&self) -> f64 {
-        self.offsets.len() as f64 * self.spacing * self.spacing
+        self.area
     }
 
-    /// Share of the nominal flow rho (pi d^2 / 4) V that the jet carries [-]
-    /// (`disc_packing::flow_fraction`, which says why it is below 1).
+    /// Share of the nominal flow rho (pi d^2 / 4) V that the jet carries [-]: 1 to round-off
+    /// (`disc_packing::flow_fraction`).
     pub fn flow_fraction(&self) -> f64 {
-        flow_fraction(2.0 * self.radius, self.spacing)
+        self.area / (std::f64::consts::PI * self.radius * self.radius)
     }
 
     /// Fluid mass flow rate rho A V [kg/s] while open.
@@ -189,9 +193,12 @@ impl JetEmitter {
         self.fluid_density * self.effective_area() * self.speed
     }
 
-    /// Fluid particle mass rho dx^3 [kg].
-    pub fn particle_mass(&self) -> f64 {
-        self.fluid_density * self.spacing.powi(3)
+    /// Fluid mass of one layer rho A dx [kg] (its particles' masses rho a dx summed).
+    pub fn layer_mass(&self) -> f64 {
+        self.offsets
+            .iter()
+            .map(|p| self.fluid_density * p.area * self.spacing)
+            .sum()
     }
 
     /// The restart state.
@@ -220,7 +227,6 @@ impl JetEmitter {
         grain_ledger: &mut MassLedger,
     ) -> (usize, usize) {
         let (mut nf, mut ng) = (0, 0);
-        let m = self.particle_mass();
         let velocity = self.direction * self.speed;
         loop {
             let l = self.state.layers;
@@ -230,9 +236,10 @@ impl JetEmitter {
             }
             let axial = self.speed * (t - tl);
             let centre = self.origin + self.direction * axial;
-            for &(u, v) in &self.offsets {
+            for p in &self.offsets {
+                let m = self.fluid_density * p.area * self.spacing;
                 fluid.push(
-                    centre + u * self.e1 + v * self.e2,
+                    centre + p.u * self.e1 + p.v * self.e2,
                     velocity,
                     m,
                     self.fluid_density,
@@ -314,19 +321,19 @@ mod tests {
         }
     }
 
-    /// The flow fraction is the ring packing's area over pi d^2 / 4: a 10 mm nozzle at 1 mm
-    /// holds the centre and rings 1-4 (1 + 6 + 13 + 19 + 25 = 64 particles, cells reaching
-    /// 4.5 mm), so 64 dx^2 / (25 pi dx^2) = 0.8149; at 0.75 mm, rings 1-6 (133 particles).
+    /// The jet carries its nominal flow at every spacing: a 10 mm nozzle at 1 mm holds five
+    /// rings of 3 + 9 + 16 + 22 + 28 = 78 particles, at 0.75 mm seven rings; the layer mass is
+    /// rho (pi d^2 / 4) dx (the old packing gave 64 and 133 particles, 0.815 and 0.953 of it).
     #[test]
-    fn flow_fraction_is_the_packed_share_of_the_nozzle() {
-        for (dx, n) in [(1e-3, 64usize), (0.75e-3, 133)] {
+    fn jet_carries_the_nominal_flow() {
+        for (dx, n) in [(1e-3, 78usize), (0.75e-3, 140), (1.5e-3, 35)] {
             let jet = JetEmitter::new(&spec(), dx, 1000.0, None, 1).unwrap();
-            assert_eq!(jet.particles_per_layer(), n);
-            let expect = n as f64 * dx * dx / (std::f64::consts::PI * 0.25e-4);
-            assert!((jet.flow_fraction() - expect).abs() < 1e-12, "{dx}");
+            assert_eq!(jet.particles_per_layer(), n, "{dx}");
+            let nominal = std::f64::consts::PI * 0.25e-4;
+            assert!((jet.flow_fraction() - 1.0).abs() < 1e-12, "{dx}");
+            assert!((jet.layer_mass() - 1000.0 * nominal * dx).abs() < 1e-12 * jet.layer_mass());
+            assert!((jet.mass_flow_rate() - 1000.0 * nominal * 20.0).abs() < 1e-9);
         }
-        let jet = JetEmitter::new(&spec(), 1e-3, 1000.0, None, 1).unwrap();
-        assert!((jet.flow_fraction() - 64.0 / (25.0 * std::f64::consts::PI)).abs() < 1e-12);
     }
 
     fn grains() -> JetGrains {
@@ -358,10 +365,10 @@ mod tests {
         assert_eq!(jet.state().layers, layers);
         assert_eq!(f.len() as u64, layers * jet.particles_per_layer() as u64);
         let expect = jet.mass_flow_rate() * t;
-        let layer_mass = jet.particle_mass() * jet.particles_per_layer() as f64;
+        let layer_mass = jet.layer_mass();
         assert!((lf.emitted_mass() - expect).abs() <= layer_mass * 1.000001);
         // Grain volume fraction phi within one largest grain of the target.
-        let fluid_volume = f.len() as f64 * dx.powi(3);
+        let fluid_volume: f64 = f.mass.iter().sum::<f64>() / 1000.0;
         let grain_volume: f64 = (0..g.len()).map(|i| g.parcel_mass(i) / 2650.0).sum();
         let v_max = std::f64::consts::PI / 6.0 * 5e-4f64.powi(3);
         assert!(
@@ -393,7 +400,9 @@ mod tests {
         for l in 0..100 {
             assert!(((f.position[l * n] - f.position[(l + 1) * n]).length() - dx).abs() < 1e-12);
         }
-        assert!((f.position[100 * n] - DVec3::new(0.0, 0.0, 0.1)).length() < 1e-12);
+        // The newest layer is centred on the nozzle exit (its rings are symmetric).
+        let centre = f.position[100 * n..].iter().sum::<DVec3>() / n as f64;
+        assert!((centre - DVec3::new(0.0, 0.0, 0.1)).length() < 1e-12);
     }
 
     #[test]

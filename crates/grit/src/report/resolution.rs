@@ -44,8 +44,9 @@ pub struct ResolutionRow {
     /// Mean fluid force on the body along the jet over the second half of the run [N].
     pub force_x: f64,
     /// The jet's emitted flow over its nominal flow rho (pi d^2 / 4) V [-] (grit-couple
-    /// `JetEmitter::flow_fraction`): the ring packing delivers a resolution-dependent share of
-    /// the nozzle's area, so the force is also compared per unit of it; 1 without a jet.
+    /// `JetEmitter::flow_fraction`): 1 to round-off since the ring packing tiles the nozzle
+    /// (before session 6 it was a resolution-dependent 0.57-1.0), kept in the table so a row
+    /// shows the flow it ran with; the force is also given per unit of it; 1 without a jet.
     pub jet_flow: f64,
     /// Removed volume per model [m^3], as (label, volume).
     pub wear: Vec<(String, f64)>,
