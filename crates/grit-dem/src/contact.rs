@@ -225,6 +225,15 @@ pub fn shear_root(e_star: f64, g_star: f64) -> f64 {
 }
 
 impl PreparedContact {
+    /// The viscoelastic damping's alpha (F_d = alpha sqrt(m* K) delta^(1/4) delta_dot), found
+    /// for the model's restitution; `None` for the other dampings.
+    pub fn viscoelastic_alpha(&self) -> Option<f64> {
+        match self.damping {
+            PreparedDamping::Viscoelastic(alpha) => Some(alpha),
+            _ => None,
+        }
+    }
+
     /// Evaluates the contact and advances its history over `dt` [s].
     #[inline(always)]
     pub fn evaluate(&self, c: &ContactInput, state: &mut ContactState, dt: f64) -> ContactOutput {

@@ -26,6 +26,10 @@ mod impact_substep;
 
 #[path = "solver_state.rs"]
 mod state;
+
+#[path = "hertz_mindlin_pass.rs"]
+mod hertz_mindlin_pass;
+use hertz_mindlin_pass::FastLaw;
 pub use state::{ColumnData, StateColumn, StateColumns, StateError};
 
 /// Effective elastic properties of a material pair.
@@ -96,6 +100,9 @@ pub struct DemSolver {
     contact: PreparedContact,
     materials: Vec<DemMaterial>,
     pair_props: Vec<PairProps>,
+    /// The pair pass's fast path for the scene's law, when it is Hertz-Mindlin with
+    /// viscoelastic or no damping (`hertz_mindlin_pass`).
+    fast_law: Option<FastLaw>,
     rayleigh_per_radius: Vec<f64>,
     pairs: PairList,
     next_state: PairHistory,
@@ -415,11 +422,20 @@ impl DemSolver {
             .iter()
             .map(|m| crate::hertz::rayleigh_time(1.0, m))
             .collect();
+        let fast_law = FastLaw::for_model(
+            &config.contact,
+            &contact,
+            nm,
+            pair_props
+                .iter()
+                .map(|p| (p.e_star, p.g_star, p.shear_root)),
+        );
         Ok(Self {
             config,
             contact,
             materials,
             pair_props,
+            fast_law,
             rayleigh_per_radius,
             pairs: PairList {
                 state: PairHistory::for_model(&config.contact),
@@ -680,9 +696,26 @@ impl DemSolver {
                 .enumerate()
                 .map(|(c, ((((xc, ec), fc), ac), rc))| {
                     let g = PairGrains::new(g, this.config.rotation);
+                    let lo = c * PAIR_CHUNK;
+                    if let Some(law) = &this.fast_law {
+                        // The common law on f64 components (bit-identical to the loop below).
+                        return match (g.omega.is_some(), law.visco()) {
+                            (true, true) => this.hertz_mindlin_chunk::<true, true>(
+                                &g, law, lo, xc, fc, ac, dt, x10,
+                            ),
+                            (true, false) => this.hertz_mindlin_chunk::<true, false>(
+                                &g, law, lo, xc, fc, ac, dt, x10,
+                            ),
+                            (false, true) => this.hertz_mindlin_chunk::<false, true>(
+                                &g, law, lo, xc, fc, ac, dt, x10,
+                            ),
+                            (false, false) => this.hertz_mindlin_chunk::<false, false>(
+                                &g, law, lo, xc, fc, ac, dt, x10,
+                            ),
+                        };
+                    }
                     // This chunk's pairs and old histories as slices zipped with the outputs:
                     // no bounds check per pair.
-                    let lo = c * PAIR_CHUNK;
                     let hi = lo + xc.len();
                     let p = &this.pairs;
                     let old_extra = p.state.extra.get(lo..hi);
@@ -980,26 +1013,7 @@ impl DemSolver {
             // unset; the zero force lets the gather add every pair without a branch).
             *act = false;
             *pf = PairForce::default();
-            // Not touching: it matters only if it can touch within this step.
-            let dvd = (g.velocity[i] - g.velocity[j]).dot(d);
-            if dvd >= 0.0 {
-                return PairOutcome::FREE;
-            }
-            let dist = dist2.sqrt();
-            let v_app = -dvd / dist;
-            if dist - sum > v_app * dt {
-                return PairOutcome::FREE;
-            }
-            let (q, tr) = self.pair_limit(g, i, j);
-            if q.exceeds(x10) {
-                return PairOutcome::IMPACT;
-            }
-            return PairOutcome {
-                q,
-                tr,
-                touching: 0,
-                impact: false,
-            };
+            return self.eval_apart(g, i, j, d, dist2, dt, x10);
         }
         let was = old.was;
         let mut st = if was {
@@ -1035,6 +1049,44 @@ impl DemSolver {
             q,
             tr,
             touching: 1,
+            impact: false,
+        }
+    }
+
+    /// `eval_pair` for grains `i` and `j` that are apart (`d` = x_i - x_j, `dist2` = |d|^2 at
+    /// or above the squared radius sum): free unless they can touch within the step, an impact
+    /// when they can at a speed whose contact-time limit is below `dt`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn eval_apart(
+        &self,
+        g: &PairGrains,
+        i: usize,
+        j: usize,
+        d: DVec3,
+        dist2: f64,
+        dt: f64,
+        x10: f64,
+    ) -> PairOutcome {
+        let sum = g.radius[i] + g.radius[j];
+        // Not touching: it matters only if it can touch within this step.
+        let dvd = (g.velocity[i] - g.velocity[j]).dot(d);
+        if dvd >= 0.0 {
+            return PairOutcome::FREE;
+        }
+        let dist = dist2.sqrt();
+        let v_app = -dvd / dist;
+        if dist - sum > v_app * dt {
+            return PairOutcome::FREE;
+        }
+        let (q, tr) = self.pair_limit(g, i, j);
+        if q.exceeds(x10) {
+            return PairOutcome::IMPACT;
+        }
+        PairOutcome {
+            q,
+            tr,
+            touching: 0,
             impact: false,
         }
     }
