@@ -15,8 +15,10 @@
 //! then the change from each resolution to the next finer one as its error
 //! estimate; and where the wear sits on the bucket (share per model within 0.3 d0 of the
 //! splitter tip, on the cut-out lips, on the splitter ridge; grit::report::bucket_zones).
-//! Each run also prints its force series: the time-weighted mean fluid force on the first body
-//! and the impacts per 0.5 ms window (written as `<scene>_force_series.csv`).
+//! Each run also prints its time windows (`grit::report::time_windows`): per 0.5 ms, the
+//! time-weighted mean fluid force on the first body, the impacts on it (count, distinct grains,
+//! mean speed and normal speed) and the volume each model removed (written as
+//! `<scene>_force_series.csv`).
 //! Files: `resolution.md`, `resolution.svg` and `zones.md` in the output folder, and each run's
 //! wear report (`<scene>_summary.md`, maps, ...).
 
@@ -26,6 +28,7 @@ use std::time::Instant;
 use glam::DVec3;
 use grit::report::bucket_zones::{ZoneShares, zone_shares, zones_markdown};
 use grit::report::resolution::{ResolutionRow, resolution_markdown, resolution_svg};
+use grit::report::time_windows::{TimeWindows, windows_csv};
 use grit::report::{CaseRecorder, report_case};
 use grit_couple::scene::MeshSpec;
 use grit_couple::world::World;
@@ -278,21 +281,32 @@ fn run_one(
     let mut last: Vec<std::collections::HashMap<u64, (DVec3, bool)>> =
         vec![Default::default(); buckets.len()];
     let mut entries = 0u64;
-    // Force series: per FORCE_WINDOW, (sum of F dt [N s], sum of dt [s], impacts).
-    let mut series: Vec<(DVec3, f64, u64)> = Vec::new();
+    let mut series = TimeWindows::new(FORCE_WINDOW).ok_or("FORCE_WINDOW must be > 0")?;
+    let volumes = |w: &World| -> Vec<f64> {
+        w.bodies()
+            .first()
+            .and_then(|b| b.ledger.as_ref())
+            .map(|l| {
+                (0..l.models().len())
+                    .map(|m| l.total_volume(m).unwrap_or(0.0))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    // Removed volume per model at the end of the previous step [m^3].
+    let mut before = volumes(&world);
     let cpu0 = cpu_seconds();
     let t0 = Instant::now();
     world
         .run_until(end_time, |w, s| {
             recorder.observe(w, s);
-            let k = ((s.time - 0.5 * s.dt) / FORCE_WINDOW).max(0.0) as usize;
-            if series.len() <= k {
-                series.resize(k + 1, (DVec3::ZERO, 0.0, 0));
-            }
             let f = s.body_fluid_force.first().copied().unwrap_or(DVec3::ZERO);
-            series[k].0 += f * s.dt;
-            series[k].1 += s.dt;
-            series[k].2 += s.impacts as u64;
+            let hits = w.last_impacts().iter().filter(|(b, _)| *b == 0).map(|(_, i)| i);
+            // A window opens with the volumes before its first step (the ledger has booked
+            // this step's wear already; summing ~10^4 triangles per step is cheap).
+            let now = volumes(w);
+            series.observe(s.time, s.dt, f, hits, || std::mem::take(&mut before));
+            before = now;
             let n = (s.fluid_count + s.grain_count) as u64;
             particles = particles.max(n);
             particle_steps += n as f64;
@@ -372,19 +386,32 @@ fn run_one(
     if o.trace_entries {
         println!("{label}: {entries} fluid entries into the steel (every step)");
     }
-    let mut csv = String::from("t_start_ms,t_end_ms,force_x_N,force_y_N,force_z_N,impacts\n");
-    for (k, (f, t, n)) in series.iter().enumerate() {
-        let mean = if *t > 0.0 { *f / *t } else { DVec3::ZERO };
-        let (a, b) = (
-            k as f64 * FORCE_WINDOW * 1e3,
-            (k + 1) as f64 * FORCE_WINDOW * 1e3,
-        );
+    let labels: Vec<String> = world
+        .bodies()
+        .first()
+        .and_then(|b| b.ledger.as_ref())
+        .map(|l| l.model_labels())
+        .unwrap_or_default();
+    let rows = series.rows(&volumes(&world));
+    for r in &rows {
+        let vols: Vec<String> = labels
+            .iter()
+            .zip(&r.volume)
+            .map(|(l, v)| format!("{l} {v:.3e}"))
+            .collect();
         println!(
-            "{label}: force series {a:.2}-{b:.2} ms: mean fluid force {:.2} N on the first body, {n} impacts",
-            mean
+            "{label}: window {:.2}-{:.2} ms: mean fluid force {:.2} N on the first body, {} impacts by {} grains, mean speed {:.2} m/s (normal {:.2}), removed m^3: {}",
+            r.start * 1e3,
+            r.end * 1e3,
+            r.force,
+            r.impacts,
+            r.grains,
+            r.mean_speed,
+            r.mean_normal_speed,
+            vols.join(", ")
         );
-        csv += &format!("{a},{b},{},{},{},{n}\n", mean.x, mean.y, mean.z);
     }
+    let csv = windows_csv(&rows, &labels);
     if let Some(e) = error {
         return Err(e);
     }

@@ -65,6 +65,7 @@ pub mod resolution;
 pub mod series_plot;
 pub mod summary;
 pub mod svg;
+pub mod time_windows;
 pub mod uncertainty;
 pub mod wear_map;
 
