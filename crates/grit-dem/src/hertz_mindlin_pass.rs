@@ -130,6 +130,14 @@ impl DemSolver {
             .zip(&p.state.xi[lo..hi]);
         let (alpha, friction) = (law.alpha, law.friction);
         let omega = if ROT { g.omega.unwrap_or(&[]) } else { &[] };
+        // The Rayleigh-time factor when one material gives it (else `rayleigh_pair` per pair).
+        let ray_one = match (
+            self.config.rayleigh_fraction,
+            self.rayleigh_per_radius.as_slice(),
+        ) {
+            (Some(_), [c]) => Some(*c),
+            _ => None,
+        };
         let mut acc: ChunkAcc = (Q2::NONE, f64::INFINITY, 0, Vec::new(), false);
         let outs = xc.iter_mut().zip(fc.iter_mut()).zip(ac.iter_mut());
         for (o, (((xi_out, pf), act), ((((&i, &j), &was), &local), old_xi))) in
@@ -161,7 +169,7 @@ impl DemSolver {
                 let inv = 1.0 / dist;
                 (dx * inv, dy * inv, dz * inv)
             } else {
-                (0.0, 0.0, 1.0)
+                coincident_normal()
             };
             let (vi, vj) = (g.velocity[i], g.velocity[j]);
             let (dvx, dvy, dvz) = (vi.x - vj.x, vi.y - vj.y, vi.z - vj.z);
@@ -271,7 +279,12 @@ impl DemSolver {
                 c.e_star,
                 m_star * vn2 * vn2 + 2.0 * hertz_energy,
             );
-            let tr = self.rayleigh_pair(g, i, j);
+            // As `rayleigh_pair`: c min(r_i, r_j); radii are validated positive and finite at
+            // every step (`PairList::scan`), so the plain compare is `f64::min` bit for bit.
+            let tr = match ray_one {
+                Some(c) => c * if ri < rj { ri } else { rj },
+                None => self.rayleigh_pair(g, i, j),
+            };
             acc.2 += 1;
             if was
                 && local
@@ -280,11 +293,25 @@ impl DemSolver {
                 acc.3.push((lo + o) as u32);
                 continue;
             }
-            acc.0 = acc.0.min(q);
-            acc.1 = acc.1.min(tr);
+            // `Q2::min` and `f64::min` (tr is finite or infinite, never NaN) as branches,
+            // the new value taken only when strictly smaller, as there.
+            if q.num * acc.0.den < acc.0.num * q.den {
+                acc.0 = q;
+            }
+            if tr < acc.1 {
+                acc.1 = tr;
+            }
         }
         acc
     }
+}
+
+/// The normal of two grains at the same centre (+z, as in `eval_touching`); out of line so the
+/// pair loop keeps a branch instead of blending both normals.
+#[cold]
+#[inline(never)]
+fn coincident_normal() -> (f64, f64, f64) {
+    (0.0, 0.0, 1.0)
 }
 
 #[cfg(test)]
@@ -309,7 +336,7 @@ mod tests {
         two_materials: bool,
         fast: bool,
         steps: usize,
-    ) -> (Grains, DemSolver, usize) {
+    ) -> (Grains, DemSolver, usize, Vec<(u64, usize)>) {
         let mats = vec![
             DemMaterial::elastic(2650.0, 5e7, 0.25),
             DemMaterial::elastic(7850.0, 2e8, 0.3),
@@ -360,11 +387,14 @@ mod tests {
         }
         // The pair forces of the last step act along the normals at its start.
         let mut start = grains.position.clone();
+        // Each step's limit (bits) and touching pairs.
+        let mut reports = Vec::new();
         for s in 0..steps {
             start.clone_from(&grains.position);
-            solver
+            let rep = solver
                 .step(&mut grains, &walls, &[], s as f64 * dt, dt)
                 .unwrap();
+            reports.push((rep.dt_limit.to_bits(), rep.grain_contacts));
         }
         let mu = model.tangential.map_or(0.0, |t| t.friction);
         let mut at_limit = 0;
@@ -380,11 +410,11 @@ mod tests {
                 at_limit += 1;
             }
         }
-        (grains, solver, at_limit)
+        (grains, solver, at_limit, reports)
     }
 
     /// The fast pass gives the generic pass's results bit for bit (positions, velocities,
-    /// spins, spring histories, pair forces) for viscoelastic and no damping, with and without
+    /// spins, spring histories, pair forces, every step's limit and contact count) for viscoelastic and no damping, with and without
     /// rotation, for one and two materials, in a stirred bed where springs rotate every step
     /// and many contacts slide (checked: pairs at the Coulomb limit are counted).
     #[test]
@@ -402,8 +432,8 @@ mod tests {
                         tangential: Some(Tangential { friction: 0.1 }),
                         ..Default::default()
                     };
-                    let (ga, sa, slid_a) = stirred_bed(model, rotation, two, true, 40);
-                    let (gb, sb, slid_b) = stirred_bed(model, rotation, two, false, 40);
+                    let (ga, sa, slid_a, ra) = stirred_bed(model, rotation, two, true, 40);
+                    let (gb, sb, slid_b, rb) = stirred_bed(model, rotation, two, false, 40);
                     let what = format!("{damping:?}, rotation {rotation}, two materials {two}");
                     assert!(sa.pairs.len() > 500, "{what}: {} pairs", sa.pairs.len());
                     assert!(
@@ -411,6 +441,7 @@ mod tests {
                         "{what}: only {slid_a} pairs at the Coulomb limit"
                     );
                     assert_eq!(slid_a, slid_b, "{what}");
+                    assert_eq!(ra, rb, "{what}: step limits and contacts");
                     assert_eq!(bits(&ga.position), bits(&gb.position), "{what}: positions");
                     assert_eq!(bits(&ga.velocity), bits(&gb.velocity), "{what}: velocities");
                     if rotation {
