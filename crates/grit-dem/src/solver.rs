@@ -113,6 +113,8 @@ pub struct DemSolver {
     wall_ids: Vec<u64>,
     wall_layout: Option<u64>,
     omega_scratch: Vec<DVec3>,
+    /// Wall contact events of the last step (a capacity hint for the next).
+    events_hint: usize,
     steps: u64,
 }
 
@@ -388,7 +390,7 @@ impl GrainAcc {
                 a.add(o);
             }
         }
-        if self.events.is_empty() {
+        if self.events.capacity() == 0 {
             self.events = b.events;
         } else {
             self.events.append(&mut b.events);
@@ -449,6 +451,7 @@ impl DemSolver {
             wall_ids: Vec::new(),
             wall_layout: None,
             omega_scratch: Vec::new(),
+            events_hint: 0,
             steps: 0,
         })
     }
@@ -784,6 +787,9 @@ impl DemSolver {
         let wall_ctx = WallCtx::new(&unit_walls);
         let mut omega_scratch = std::mem::take(&mut self.omega_scratch);
         let rotation = self.config.rotation;
+        // Events of the last step plus an eighth: each chunk's list starts with room for its
+        // share (a capacity only; no result depends on it).
+        let events_hint = self.events_hint + self.events_hint / 8;
         let acc = {
             let this = &*self;
             let pf = &pair_force;
@@ -816,6 +822,8 @@ impl DemSolver {
                 .enumerate()
                 .map(|(c, (((wsc, xc), vc), wc))| {
                     let mut acc = GrainAcc {
+                        // Room for as many events per grain as the last step's average.
+                        events: Vec::with_capacity(events_hint * xc.len() / n.max(1)),
                         loads: vec![WallLoad::default(); walls.len()],
                         ..Default::default()
                     };
@@ -881,7 +889,15 @@ impl DemSolver {
                     Ok(acc)
                 })
                 .collect();
-            let mut total = GrainAcc::default();
+            // All chunks' events in one vector reserved once (each chunk's copied once).
+            let n_events = parts
+                .iter()
+                .map(|p| p.as_ref().map_or(0, |a| a.events.len()))
+                .sum();
+            let mut total = GrainAcc {
+                events: Vec::with_capacity(n_events),
+                ..GrainAcc::default()
+            };
             let mut first_err = None;
             for p in parts {
                 match p {
@@ -978,6 +994,7 @@ impl DemSolver {
                 })
                 .collect(),
         };
+        self.events_hint = report.events.len();
         self.steps += 1;
         Ok(report)
     }
