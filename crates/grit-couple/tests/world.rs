@@ -58,8 +58,8 @@ fn grain_laden_jet_on_plate() {
         "emitted = present + removed must hold at every step"
     );
     assert!(world.fluid_ledger().removed_count > 0 && world.grain_ledger().emitted_count > 0);
-    // Momentum flux rho A V^2 with the emitter's effective area n dx^2 (n = 20 for 6 mm at 1 mm).
-    let flux = 1000.0 * 20.0e-6 * 16.0;
+    // Momentum flux rho A V^2 with the emitter's area, the nozzle's pi (3 mm)^2 (its rings tile it).
+    let flux = 1000.0 * std::f64::consts::PI * 9.0e-6 * 16.0;
     let mean = late.iter().sum::<f64>() / late.len() as f64;
     // Coarse (3 particles across the jet radius) and far from steady 1.5 ms after impact (the
     // film on the plate is still building up; measured 0.56 rho A V^2 with free-slip walls): only the direction and

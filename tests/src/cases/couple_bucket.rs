@@ -6,7 +6,7 @@
 //! +x and leaves the rims with the speed it came in (no losses), turned by beta, so the bucket
 //! carries F = rho Q V (1 - cos beta) along the jet (White, Fluid Mechanics, 7th ed., sec. 3.4,
 //! the fixed vane; a Pelton bucket turns the jet by about 165 deg; issue 8 asks 10 %).
-//! Q = n dx^2 V is the emitter's volume flux (n particles per layer). Gravity is off so the jet
+//! Q = A V is the emitter's volume flux (A = pi d^2 / 4: its rings tile the nozzle). Gravity is off so the jet
 //! keeps its speed; emitted = present + removed is checked at every step.
 //!
 //! beta is measured two ways:

@@ -6,8 +6,8 @@
 //! the cup carries F = rho Q V (1 - cos beta) along the jet (White, Fluid Mechanics, 7th ed.,
 //! section 3.4, the fixed vane; for a Pelton bucket beta is near 165 deg; issue 8 asks 10 %).
 //! beta is MEASURED from the mesh: the angle between the jet direction and the surface's exit
-//! direction at the rim (`grit_couple::cone_cup::measured_turning_angle`). Q = n dx^2 V is the
-//! emitter's volume flux (n particles per layer). Gravity is off so the jet keeps its speed; the
+//! direction at the rim (`grit_couple::cone_cup::measured_turning_angle`). Q = A V is the
+//! emitter's volume flux (A = pi d^2 / 4: its rings tile the nozzle). Gravity is off so the jet keeps its speed; the
 //! exact mass bookkeeping emitted = present + removed is checked at every step.
 
 use std::path::Path;

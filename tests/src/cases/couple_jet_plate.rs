@@ -3,7 +3,7 @@
 //! Steady momentum balance on a control volume around the plate: the jet brings the momentum
 //! flux rho A V^2 along its axis and leaves radially along the plate, so the plate carries
 //! F = rho A V^2 (e.g. White, Fluid Mechanics, 7th ed., example 3.9). A is the emitter's effective
-//! area n dx^2 (the mass flux it emits). Gravity is off so the jet keeps its speed. Also checks the
+//! area, pi d^2 / 4 (its rings tile the nozzle). Gravity is off so the jet keeps its speed. Also checks the
 //! exact mass bookkeeping emitted = present + removed at every step.
 
 use std::path::Path;
