@@ -199,12 +199,20 @@ fn summary_and_patterns_hold_the_input_numbers() {
     let (mut other, dir2) = case("sum2", 20.0);
     other.case = "sum_p20".into();
     let r2 = report_case(&other, &dir2).unwrap();
-    let study = report_study("study", &[r, r2], &dir).unwrap();
+    let study = report_study("study", &[r, r2.clone()], &dir).unwrap();
     assert_eq!(study.angle_pairs.len(), 2);
     for p in &study.angle_pairs {
         assert!((p.pearson.unwrap() - 1.0).abs() < 1e-12);
     }
-    assert!(dir.join("study_summary.md").exists());
+    assert!(dir.join("study_study.md").exists());
+    // A study named like one of its cases leaves that case's summary in place (it once
+    // overwrote `pelton_quick_summary.md` with the study's).
+    let name = r2.summary.case.clone();
+    let before = std::fs::read_to_string(dir2.join(format!("{name}_summary.md"))).unwrap();
+    report_study(&name, &[r2.clone()], &dir2).unwrap();
+    let after = std::fs::read_to_string(dir2.join(format!("{name}_summary.md"))).unwrap();
+    assert_eq!(before, after);
+    assert!(dir2.join(format!("{name}_study.md")).exists());
     std::fs::remove_dir_all(&dir).ok();
     std::fs::remove_dir_all(&dir2).ok();
 }

@@ -13,8 +13,9 @@
 //!   correlation between the models ([`patterns`]), and the statistical-uncertainty statement
 //!   for the triangles carrying most of each model's wear ([`uncertainty`]).
 //!
-//! Over several cases on one mesh (jet angles, [`report_study`]): `<study>_summary.md/.csv` and
-//! `<study>_patterns.md/.csv` with the correlation between angles for each model.
+//! Over several cases on one mesh (jet angles, [`report_study`]): `<study>_study.md/.csv` and
+//! `<study>_study_patterns.csv` with the correlation between angles for each model (named apart
+//! from the cases' `<case>_summary.md`, so a study named like one of its cases overwrites nothing).
 //!
 //! From a run: [`CaseRecorder`] observes a `grit_couple::world::World` step by step and turns
 //! it into a [`CaseData`] at the end.
@@ -153,13 +154,14 @@ pub struct StudyReport {
     pub angle_pairs: Vec<PairCorrelation>,
     /// The files written.
     pub files: Vec<PathBuf>,
-    /// The markdown text (also in `<study>_summary.md`).
+    /// The markdown text (also in `<study>_study.md`).
     pub markdown: String,
 }
 
 /// Writes the combined summary and the between-case (between-angle) pattern comparison of
-/// several case reports on one mesh into `dir` as `<study>_summary.md/.csv` and
-/// `<study>_patterns.csv`.
+/// several case reports on one mesh into `dir` as `<study>_study.md/.csv` and
+/// `<study>_study_patterns.csv` (a study may share its name with one of its cases: the case's
+/// `<case>_summary.md` is kept).
 pub fn report_study(
     study: &str,
     reports: &[CaseReport],
@@ -182,15 +184,15 @@ pub fn report_study(
         patterns::patterns_markdown(&angle_pairs)
     );
     let mut files = Vec::new();
-    let p = dir.join(format!("{study}_summary.md"));
+    let p = dir.join(format!("{study}_study.md"));
     svg::write_text(&p, &markdown)?;
     files.push(p);
-    let p = dir.join(format!("{study}_summary.csv"));
+    let p = dir.join(format!("{study}_study.csv"));
     svg::write_text(&p, &summary::summary_csv(&summaries))?;
     files.push(p);
     let mut all = model_pairs;
     all.extend(angle_pairs.iter().cloned());
-    let p = dir.join(format!("{study}_patterns.csv"));
+    let p = dir.join(format!("{study}_study_patterns.csv"));
     svg::write_text(&p, &patterns::patterns_csv(&all))?;
     files.push(p);
     Ok(StudyReport {
