@@ -209,7 +209,7 @@ fn summary_and_patterns_hold_the_input_numbers() {
     // overwrote `pelton_quick_summary.md` with the study's).
     let name = r2.summary.case.clone();
     let before = std::fs::read_to_string(dir2.join(format!("{name}_summary.md"))).unwrap();
-    report_study(&name, &[r2.clone()], &dir2).unwrap();
+    report_study(&name, std::slice::from_ref(&r2), &dir2).unwrap();
     let after = std::fs::read_to_string(dir2.join(format!("{name}_summary.md"))).unwrap();
     assert_eq!(before, after);
     assert!(dir2.join(format!("{name}_study.md")).exists());
