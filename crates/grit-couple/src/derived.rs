@@ -49,7 +49,8 @@ pub struct DerivedNumbers {
     pub reference_speed: f64,
     /// Smoothing length h [m], if there is a fluid.
     pub smoothing_length: Option<f64>,
-    /// Fluid particle mass rho_0 dx^3 [kg].
+    /// Fluid particle mass rho_0 dx^3 [kg] of a lattice (block) particle; a jet's particles
+    /// carry rho_0 a dx, a their share of the nozzle area (within 20 % of dx^2).
     pub fluid_particle_mass: Option<f64>,
     /// Numerical sound speed [m/s].
     pub sound_speed: Option<f64>,
