@@ -17,7 +17,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
 use super::diameter::quantile;
-use super::disc_packing::{DiscParticle, disc_particles, plane_basis};
+use super::disc_packing::{DiscParticle, disc_particles, flow_fraction, plane_basis};
 use super::mass_ledger::MassLedger;
 use super::particles::{FluidParticles, GrainParticles};
 use crate::rng::{Stream, uniform};
@@ -110,7 +110,6 @@ pub struct JetEmitter {
     stop: f64,
     spacing: f64,
     offsets: Vec<DiscParticle>,
-    area: f64,
     fluid_density: f64,
     grains: Option<JetGrains>,
     seed: u64,
@@ -162,7 +161,6 @@ impl JetEmitter {
             start: spec.start,
             stop: spec.stop,
             spacing,
-            area: offsets.iter().map(|p| p.area).sum(),
             offsets,
             fluid_density,
             grains: grains.filter(|g| g.volume_fraction > 0.0),
@@ -179,13 +177,13 @@ impl JetEmitter {
     /// Effective jet area [m^2], the sum of the particles' area shares: pi d^2 / 4 to round-off
     /// (the mass flux is rho A V).
     pub fn effective_area(&self) -> f64 {
-        self.area
+        self.offsets.iter().map(|p| p.area).sum()
     }
 
     /// Share of the nominal flow rho (pi d^2 / 4) V that the jet carries [-]: 1 to round-off
     /// (`disc_packing::flow_fraction`).
     pub fn flow_fraction(&self) -> f64 {
-        self.area / (std::f64::consts::PI * self.radius * self.radius)
+        flow_fraction(2.0 * self.radius, self.spacing)
     }
 
     /// Fluid mass flow rate rho A V [kg/s] while open.
@@ -195,10 +193,12 @@ impl JetEmitter {
 
     /// Fluid mass of one layer rho A dx [kg] (its particles' masses rho a dx summed).
     pub fn layer_mass(&self) -> f64 {
-        self.offsets
-            .iter()
-            .map(|p| self.fluid_density * p.area * self.spacing)
-            .sum()
+        self.offsets.iter().map(|p| self.particle_mass(p)).sum()
+    }
+
+    /// Mass rho a dx [kg] of the particle standing for the area share a of `p`.
+    fn particle_mass(&self, p: &DiscParticle) -> f64 {
+        self.fluid_density * p.area * self.spacing
     }
 
     /// The restart state.
@@ -237,7 +237,7 @@ impl JetEmitter {
             let axial = self.speed * (t - tl);
             let centre = self.origin + self.direction * axial;
             for p in &self.offsets {
-                let m = self.fluid_density * p.area * self.spacing;
+                let m = self.particle_mass(p);
                 fluid.push(
                     centre + p.u * self.e1 + p.v * self.e2,
                     velocity,

@@ -70,11 +70,9 @@ impl ResolutionRow {
     }
 
     /// The observables compared between resolutions, as (name, unit, value).
-    /// After the raw force, wear and impacts: `jet_flow` and the force divided by it
-    /// (`force_x_per_flow`, the force at the nominal jet flow). The wear is not divided: it
-    /// depends on the jet's diameter, not only on its flow (measured: two jets of 0.753 and
-    /// 1.0 of the nominal flow at one spacing differ by 19-33 % in wear per flow, 1 % in force
-    /// per flow; docs/VALIDATION.md).
+    /// After the raw force, wear and impacts: `jet_flow`, which shows that the rows ran the
+    /// same jet (1 at every spacing since session 6; the session-5 column `force_x_per_flow`
+    /// is gone with the flow difference it corrected, docs/VALIDATION.md).
     pub fn observables(&self) -> Vec<(String, &'static str, f64)> {
         let mut v = vec![("force_x".to_string(), "N", self.force_x)];
         v.extend(
@@ -85,7 +83,6 @@ impl ResolutionRow {
         v.push(("impacts".into(), "1", self.impacts as f64));
         v.push(("hit_share".into(), "1", self.hit_share));
         v.push(("jet_flow".into(), "1", self.jet_flow));
-        v.push(("force_x_per_flow".into(), "N", self.force_x / self.jet_flow));
         v
     }
 }
@@ -344,10 +341,10 @@ mod tests {
         assert!((a.rate_wall() - 4.0e4).abs() < 1e-9);
     }
 
-    /// Two resolutions whose jets carry 0.8 and 1.0 of the nominal flow, with a force
-    /// proportional to it: the raw force differs by 20 %, the per-flow force not at all.
+    /// Two resolutions whose jets carry 0.8 and 1.0 of the nominal flow: the table shows the
+    /// flow difference beside the force's, and divides nothing by it.
     #[test]
-    fn per_flow_force_removes_the_jet_flow_difference() {
+    fn jet_flow_difference_is_shown_not_divided_out() {
         let mut a = row("coarse", 1.5e-3, 40.0, 1.0e-12);
         a.jet_flow = 0.8;
         let b = row("fine", 1.0e-3, 50.0, 1.25e-12);
@@ -356,8 +353,7 @@ mod tests {
         assert!((get("force_x") - 0.2).abs() < 1e-12);
         assert!((get("wear_finnie") - 0.2).abs() < 1e-12);
         assert!((get("jet_flow") - 0.2).abs() < 1e-12);
-        assert!(get("force_x_per_flow").abs() < 1e-12);
-        assert!(c.iter().all(|(k, _)| k != "wear_finnie_per_flow"));
+        assert!(c.iter().all(|(k, _)| !k.ends_with("_per_flow")));
     }
 
     #[test]
