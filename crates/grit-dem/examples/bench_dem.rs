@@ -102,17 +102,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..Default::default()
     };
     let (lo, hi) = (DVec3::ZERO, DVec3::new(0.1, 0.1, 0.3));
-    let walls: Vec<WallRef> = [
-        (lo, DVec3::Z),
-        (lo, DVec3::X),
-        (lo, DVec3::Y),
-        (hi, -DVec3::X),
-        (hi, -DVec3::Y),
-        (hi, -DVec3::Z),
-    ]
-    .into_iter()
-    .map(|(p, nrm)| WallRef::Plane(PlaneWall::half_space(p, nrm, 0)))
-    .collect();
+    let walls: Vec<WallRef> = PlaneWall::box_inside(lo, hi, 0)
+        .map(WallRef::Plane)
+        .to_vec();
     println!("settling bed: {n} grains, {steps} steps, dt = {dt:.4e} s (0.2 Rayleigh time)");
     let mut results = Vec::new();
     for threads in threads_min..=threads_max {

@@ -350,17 +350,9 @@ mod tests {
             ..Default::default()
         };
         let (lo, hi) = (DVec3::ZERO, DVec3::new(0.012, 0.012, 0.03));
-        let walls: Vec<WallRef> = [
-            (lo, DVec3::Z),
-            (lo, DVec3::X),
-            (lo, DVec3::Y),
-            (hi, -DVec3::X),
-            (hi, -DVec3::Y),
-            (hi, -DVec3::Z),
-        ]
-        .into_iter()
-        .map(|(p, n)| WallRef::Plane(PlaneWall::half_space(p, n, 0)))
-        .collect();
+        let walls: Vec<WallRef> = PlaneWall::box_inside(lo, hi, 0)
+            .map(WallRef::Plane)
+            .to_vec();
         let mut grains = if rotation {
             Grains::with_rotation()
         } else {

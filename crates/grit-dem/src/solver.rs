@@ -1601,18 +1601,13 @@ mod tests {
     #[test]
     fn axis_plane_test_equals_the_per_face_test() {
         let (lo, hi) = (DVec3::new(-0.1, 0.0, 0.2), DVec3::new(0.3, 0.05, 0.9));
-        let mut walls: Vec<WallRef> = [
-            (lo, DVec3::Z),
-            (lo, DVec3::X),
-            (lo, DVec3::Y),
-            (hi, -DVec3::X),
-            (hi, -DVec3::Y),
-            (hi, -DVec3::Z),
-            (hi - DVec3::splat(0.01), -DVec3::Z),
-        ]
-        .into_iter()
-        .map(|(p, n)| WallRef::Plane(PlaneWall::half_space(p, n, 0)).with_unit_normal())
-        .collect();
+        // The box and a second lid just under the first.
+        let lid2 = PlaneWall::half_space(hi - DVec3::splat(0.01), -DVec3::Z, 0);
+        let mut walls: Vec<WallRef> = PlaneWall::box_inside(lo, hi, 0)
+            .into_iter()
+            .chain([lid2])
+            .map(|w| WallRef::Plane(w).with_unit_normal())
+            .collect();
         let ctx = WallCtx::new(&walls);
         assert!(ctx.axis_offsets.is_some());
         let mut rng = SplitMix64::new(11);

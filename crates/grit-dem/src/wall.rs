@@ -39,6 +39,21 @@ impl PlaneWall {
         }
     }
 
+    /// The six fixed half-space walls that hold grains inside the box `lo`..`hi` [m] (the
+    /// corners of an axis-aligned box, `lo < hi` on every axis): floor, the `lo` sides, the
+    /// `hi` sides, lid, in that order (their indices are the events' `body`).
+    pub fn box_inside(lo: DVec3, hi: DVec3, material: u16) -> [PlaneWall; 6] {
+        [
+            (lo, DVec3::Z),
+            (lo, DVec3::X),
+            (lo, DVec3::Y),
+            (hi, -DVec3::X),
+            (hi, -DVec3::Y),
+            (hi, -DVec3::Z),
+        ]
+        .map(|(p, n)| Self::half_space(p, n, material))
+    }
+
     /// A fixed plate of `thickness` [m] whose front face passes through `point`.
     pub fn plate(point: DVec3, normal: DVec3, thickness: f64, material: u16) -> Self {
         Self {
@@ -190,5 +205,33 @@ impl WallRef<'_> {
                 })
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every wall of `box_inside` faces into the box: a point inside lies in front of all six
+    /// at its distance to each face, a point outside behind exactly the face it crossed.
+    #[test]
+    fn box_inside_walls_face_into_the_box() {
+        let (lo, hi) = (DVec3::new(-1.0, 0.0, 2.0), DVec3::new(3.0, 0.5, 4.0));
+        let walls = PlaneWall::box_inside(lo, hi, 2).map(WallRef::Plane);
+        let x = DVec3::new(0.0, 0.1, 3.5);
+        // Floor, -x, -y, +x, +y, lid distances.
+        let expect = [1.5, 1.0, 0.1, 3.0, 0.4, 0.5];
+        for (w, d) in walls.iter().zip(expect) {
+            let hit = w.nearest(x, 10.0).unwrap();
+            assert!((hit.distance - d).abs() < 1e-12, "{w:?}: {}", hit.distance);
+            assert!(((x - hit.point).length() - d).abs() < 1e-12);
+            assert_eq!(w.material(), 2);
+        }
+        let out = DVec3::new(0.0, 0.1, 4.25);
+        let behind: Vec<bool> = walls
+            .iter()
+            .map(|w| w.nearest(out, 10.0).unwrap().distance < 0.0)
+            .collect();
+        assert_eq!(behind, [false, false, false, false, false, true]);
     }
 }
