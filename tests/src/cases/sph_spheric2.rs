@@ -20,6 +20,12 @@
 //! Observables against the experiment over 0-1 s (quick run: 0-0.6 s; every output sample, 2 ms): RMS errors of H2,
 //! H4 (m) and P1 (Pa); the first-wave arrival time at H2 (level above 0.02 m) and at P1
 //! (pressure above 1 kPa); the P1 peak (Pa) and its time.
+//!
+//! Smoothing ratio: the optional parameter `h_over_dx` (absent: 1.5, grit-sph's default and the
+//! references' setting; at most 1.5, since the walls are 3 spacings thick). Errors and cost at
+//! 1.5, 1.3 and 1.2 are in docs/PERFORMANCE.md (grit-sph, Speed). The probes advance to every
+//! 2 ms sample exactly (the step is cut short there), which adds 6-9 % steps over the solver's
+//! own step count.
 
 use glam::DVec3;
 use grit_sph::*;
@@ -50,6 +56,16 @@ pub(crate) struct Params {
     level_threshold: f64,
     /// Pressure threshold of the P1 first-wave arrival, Pa.
     pressure_threshold: f64,
+    /// Smoothing length over spacing h/dx (Wendland C2 support 2h); absent: 1.5, grit-sph's
+    /// default, so a parameter file without the field keeps its meaning. For the speed-accuracy
+    /// study of issue #5 (docs/PERFORMANCE.md, grit-sph Speed).
+    #[serde(default = "default_h_over_dx")]
+    h_over_dx: f64,
+}
+
+/// The h/dx of a parameter file that does not give one: grit-sph's default.
+fn default_h_over_dx() -> f64 {
+    1.5
 }
 
 /// The case (see the module documentation), at the spacing of `data/cases/sph_spheric2.ron`.
@@ -201,8 +217,17 @@ pub(crate) fn run_spheric2(ctx: &CaseContext, p: Params) -> Result<Vec<Observabl
         max: tank + 0.2,
         periodic: [false; 3],
     };
+    // Three wall layers (below) hold the kernel support 2h only up to h/dx = 1.5.
+    if !(p.h_over_dx > 0.0 && p.h_over_dx <= 1.5) {
+        return Err(format!(
+            "sph_spheric2: h_over_dx = {} is outside (0, 1.5]: the tank and box walls are 3 \
+             spacings thick and must hold the kernel support 2h; give a value in (0, 1.5]",
+            p.h_over_dx
+        ));
+    }
     let mut settings = SphSettings::new(dx, phase, domain);
     settings.gravity = DVec3::new(0.0, 0.0, -g);
+    settings.h_over_dx = p.h_over_dx;
     let mut solver = SphSolver::new(settings).map_err(|e| e.to_string())?;
     let model = WallModel::Adami {
         slip: Slip::FreeSlip,
@@ -313,4 +338,39 @@ pub(crate) fn run_spheric2(ctx: &CaseContext, p: Params) -> Result<Vec<Observabl
         Observable::new("fluid_particles", n0 as f64, "1"),
         Observable::new("steps", steps as f64, "1"),
     ])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The committed parameter file gives no `h_over_dx`: it must mean grit-sph's default 1.5,
+    /// the h/dx the references of `data/cases/sph_spheric2.reference.ron` were blessed at.
+    #[test]
+    fn committed_params_keep_h_over_dx_1_5() {
+        let ctx = CaseContext::workspace(true);
+        let p: Params = ctx.load_params("sph_spheric2").expect("params");
+        let domain = Domain {
+            min: DVec3::ZERO,
+            max: DVec3::ONE,
+            periodic: [false; 3],
+        };
+        let phase = FluidPhase::tait_water(30.0, 1e-3, 0.02);
+        let default = SphSettings::new(p.spacing, phase, domain).h_over_dx;
+        assert_eq!(p.h_over_dx, 1.5);
+        assert_eq!(p.h_over_dx, default);
+    }
+
+    /// An h/dx whose support 2h reaches past the 3 wall layers is refused with the value named,
+    /// before any stepping.
+    #[test]
+    fn refuses_h_over_dx_beyond_the_wall_layers() {
+        let ctx = CaseContext::workspace(true);
+        for bad in [1.6, 0.0, -1.0, f64::NAN] {
+            let mut p: Params = ctx.load_params("sph_spheric2").expect("params");
+            p.h_over_dx = bad;
+            let e = run_spheric2(&ctx, p).expect_err("must refuse");
+            assert!(e.contains("h_over_dx"), "{e}");
+        }
+    }
 }
