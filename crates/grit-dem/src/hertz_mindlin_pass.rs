@@ -17,15 +17,15 @@ use glam::DVec3;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct LawPair {
     /// Effective modulus E* [Pa].
-    e_star: f64,
+    pub(super) e_star: f64,
     /// 4/3 E* [Pa] (the Hertz stiffness over sqrt(R*)), as `evaluate_with` forms it.
-    kc: f64,
+    pub(super) kc: f64,
     /// 0.4 (4/3 E*) [Pa]: the Hertz energy 2/5 K delta^2.5 is `kc_04 s delta^2`.
-    kc_04: f64,
+    pub(super) kc_04: f64,
     /// 8 G* [Pa]: k_t = `g8` sqrt(R* delta).
-    g8: f64,
+    pub(super) g8: f64,
     /// sqrt(6 G*/E*) (`contact::shear_root`): eta_t = eta_n times it.
-    shear_root: f64,
+    pub(super) shear_root: f64,
 }
 
 /// The fast law: its constants, present only when the scene's contact model is the one this
@@ -33,11 +33,14 @@ pub(super) struct LawPair {
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct FastLaw {
     /// The viscoelastic alpha (0 and unused without damping).
-    alpha: f64,
+    pub(super) alpha: f64,
     /// True for viscoelastic damping, false for none.
     visco: bool,
     /// Coulomb friction coefficient [-].
-    friction: f64,
+    pub(super) friction: f64,
+    /// Four pairs at a time with AVX2 (`hertz_mindlin_simd`), for one material, where the CPU
+    /// reports AVX2 (x86-64 only); the one-pair loop otherwise. Both give the same bits.
+    pub(super) simd: bool,
     /// Materials.
     nm: usize,
     /// Per material pair (a, b) at `a * nm + b`.
@@ -75,10 +78,15 @@ impl FastLaw {
                 }
             })
             .collect();
+        #[cfg(target_arch = "x86_64")]
+        let simd = std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let simd = false;
         Some(FastLaw {
             alpha,
             visco,
             friction: t.friction,
+            simd,
             nm,
             pairs,
         })
@@ -87,6 +95,14 @@ impl FastLaw {
     /// True for viscoelastic damping.
     pub(super) fn visco(&self) -> bool {
         self.visco
+    }
+
+    /// The constants when there is one material.
+    pub(super) fn one_pair(&self) -> Option<LawPair> {
+        match self.pairs.as_slice() {
+            [only] => Some(*only),
+            _ => None,
+        }
     }
 
     /// The constants of materials `a`, `b` (no index arithmetic with one material).
@@ -335,6 +351,7 @@ mod tests {
         rotation: bool,
         two_materials: bool,
         fast: bool,
+        simd: bool,
         steps: usize,
     ) -> (Grains, DemSolver, usize, Vec<(u64, usize)>) {
         let mats = vec![
@@ -376,6 +393,9 @@ mod tests {
         assert!(solver.fast_law.is_some(), "the model takes the fast path");
         if !fast {
             solver.fast_law = None;
+        }
+        if let Some(law) = solver.fast_law.as_mut() {
+            law.simd &= simd;
         }
         // The pair forces of the last step act along the normals at its start.
         let mut start = grains.position.clone();
@@ -424,8 +444,8 @@ mod tests {
                         tangential: Some(Tangential { friction: 0.1 }),
                         ..Default::default()
                     };
-                    let (ga, sa, slid_a, ra) = stirred_bed(model, rotation, two, true, 40);
-                    let (gb, sb, slid_b, rb) = stirred_bed(model, rotation, two, false, 40);
+                    let (ga, sa, slid_a, ra) = stirred_bed(model, rotation, two, true, true, 40);
+                    let (gb, sb, slid_b, rb) = stirred_bed(model, rotation, two, false, true, 40);
                     let what = format!("{damping:?}, rotation {rotation}, two materials {two}");
                     assert!(sa.pairs.len() > 500, "{what}: {} pairs", sa.pairs.len());
                     assert!(
@@ -445,6 +465,52 @@ mod tests {
                     let fb: Vec<DVec3> = sb.pair_force.iter().flat_map(|p| [p.f, p.nxf]).collect();
                     assert_eq!(bits(&fa), bits(&fb), "{what}: pair forces");
                 }
+            }
+        }
+    }
+
+    /// The four-pair AVX2 pass (`hertz_mindlin_simd`, one material) gives the one-pair loop's
+    /// results bit for bit, with and without rotation and damping, over a bed whose 1,027
+    /// pairs fill 256 groups of four and a tail of three, with pairs apart, new and sliding.
+    #[test]
+    fn simd_pass_is_bit_identical_to_the_one_pair_loop() {
+        #[cfg(target_arch = "x86_64")]
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: the four-pair pass is not used here");
+            return;
+        }
+        let bits = |v: &[DVec3]| -> Vec<[u64; 3]> {
+            v.iter()
+                .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                .collect()
+        };
+        for damping in [Damping::Viscoelastic { restitution: 0.5 }, Damping::None] {
+            for rotation in [true, false] {
+                let model = ContactModel {
+                    damping,
+                    tangential: Some(Tangential { friction: 0.1 }),
+                    ..Default::default()
+                };
+                let (ga, sa, slid_a, ra) = stirred_bed(model, rotation, false, true, true, 40);
+                let (gb, sb, slid_b, rb) = stirred_bed(model, rotation, false, true, false, 40);
+                let what = format!("{damping:?}, rotation {rotation}");
+                assert!(sa.fast_law.as_ref().is_some_and(|l| l.simd), "{what}");
+                assert!(sb.fast_law.as_ref().is_some_and(|l| !l.simd), "{what}");
+                let apart = sa.pairs.active.iter().filter(|a| !**a).count();
+                assert!(apart > 0 && slid_a > 100, "{what}: {apart} apart, {slid_a} sliding");
+                assert_eq!(sa.pairs.len() % 4, 3, "{what}: a tail of three pairs");
+                assert_eq!(slid_a, slid_b, "{what}");
+                assert_eq!(ra, rb, "{what}: step limits and contacts");
+                assert_eq!(bits(&ga.position), bits(&gb.position), "{what}: positions");
+                assert_eq!(bits(&ga.velocity), bits(&gb.velocity), "{what}: velocities");
+                if rotation {
+                    let (wa, wb) = (ga.angular_velocity.unwrap(), gb.angular_velocity.unwrap());
+                    assert_eq!(bits(&wa), bits(&wb), "{what}: spins");
+                }
+                assert_eq!(bits(&sa.pairs.state.xi), bits(&sb.pairs.state.xi), "{what}");
+                let fa: Vec<DVec3> = sa.pair_force.iter().flat_map(|p| [p.f, p.nxf]).collect();
+                let fb: Vec<DVec3> = sb.pair_force.iter().flat_map(|p| [p.f, p.nxf]).collect();
+                assert_eq!(bits(&fa), bits(&fb), "{what}: pair forces");
             }
         }
     }

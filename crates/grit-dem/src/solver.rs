@@ -29,6 +29,9 @@ mod state;
 
 #[path = "hertz_mindlin_pass.rs"]
 mod hertz_mindlin_pass;
+#[cfg(target_arch = "x86_64")]
+#[path = "hertz_mindlin_simd.rs"]
+mod hertz_mindlin_simd;
 use hertz_mindlin_pass::FastLaw;
 pub use state::{ColumnData, StateColumn, StateColumns, StateError};
 
@@ -702,6 +705,28 @@ impl DemSolver {
                     let lo = c * PAIR_CHUNK;
                     if let Some(law) = &this.fast_law {
                         // The common law on f64 components (bit-identical to the loop below).
+                        #[cfg(target_arch = "x86_64")]
+                        if let (true, Some(c)) = (law.simd, law.one_pair()) {
+                            // SAFETY: `law.simd` is set only where the CPU reported AVX2
+                            // (`FastLaw::for_model`), the one requirement of the entry point.
+                            #[allow(unsafe_code)]
+                            return unsafe {
+                                match (g.omega.is_some(), law.visco()) {
+                                    (true, true) => this.hertz_mindlin_simd::<true, true>(
+                                        &g, law, c, lo, xc, fc, ac, dt, x10,
+                                    ),
+                                    (true, false) => this.hertz_mindlin_simd::<true, false>(
+                                        &g, law, c, lo, xc, fc, ac, dt, x10,
+                                    ),
+                                    (false, true) => this.hertz_mindlin_simd::<false, true>(
+                                        &g, law, c, lo, xc, fc, ac, dt, x10,
+                                    ),
+                                    (false, false) => this.hertz_mindlin_simd::<false, false>(
+                                        &g, law, c, lo, xc, fc, ac, dt, x10,
+                                    ),
+                                }
+                            };
+                        }
                         return match (g.omega.is_some(), law.visco()) {
                             (true, true) => this.hertz_mindlin_chunk::<true, true>(
                                 &g, law, lo, xc, fc, ac, dt, x10,
