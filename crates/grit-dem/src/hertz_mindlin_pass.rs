@@ -497,7 +497,10 @@ mod tests {
                 assert!(sa.fast_law.as_ref().is_some_and(|l| l.simd), "{what}");
                 assert!(sb.fast_law.as_ref().is_some_and(|l| !l.simd), "{what}");
                 let apart = sa.pairs.active.iter().filter(|a| !**a).count();
-                assert!(apart > 0 && slid_a > 100, "{what}: {apart} apart, {slid_a} sliding");
+                assert!(
+                    apart > 0 && slid_a > 100,
+                    "{what}: {apart} apart, {slid_a} sliding"
+                );
                 assert_eq!(sa.pairs.len() % 4, 3, "{what}: a tail of three pairs");
                 assert_eq!(slid_a, slid_b, "{what}");
                 assert_eq!(ra, rb, "{what}: step limits and contacts");
