@@ -301,24 +301,41 @@ impl DemSolver {
                 Some(c) => c * if ri < rj { ri } else { rj },
                 None => self.rayleigh_pair(g, i, j),
             };
-            acc.2 += 1;
-            if was
-                && local
-                && (q.exceeds(x10) || self.config.rayleigh_fraction.is_some_and(|fr| dt > fr * tr))
-            {
-                acc.3.push((lo + o) as u32);
-                continue;
-            }
-            // `Q2::min` and `f64::min` (tr is finite or infinite, never NaN) as branches,
-            // the new value taken only when strictly smaller, as there.
-            if q.num * acc.0.den < acc.0.num * q.den {
-                acc.0 = q;
-            }
-            if tr < acc.1 {
-                acc.1 = tr;
-            }
+            self.reduce_touching(&mut acc, q, tr, was && local, (lo + o) as u32, dt, x10);
         }
         acc
+    }
+
+    /// Adds touching pair `k` (its limit measure `q`, Rayleigh time `tr` [s], and whether it
+    /// was a sub-stepped impact at the last step, `local_was`) to the chunk's reduction: an
+    /// impact again when its own limits are below `dt`, else the minima.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn reduce_touching(
+        &self,
+        acc: &mut ChunkAcc,
+        q: Q2,
+        tr: f64,
+        local_was: bool,
+        k: u32,
+        dt: f64,
+        x10: f64,
+    ) {
+        acc.2 += 1;
+        if local_was
+            && (q.exceeds(x10) || self.config.rayleigh_fraction.is_some_and(|fr| dt > fr * tr))
+        {
+            acc.3.push(k);
+            return;
+        }
+        // `Q2::min` and `f64::min` (tr is finite or infinite, never NaN) as branches, the new
+        // value taken only when strictly smaller, as there.
+        if q.num * acc.0.den < acc.0.num * q.den {
+            acc.0 = q;
+        }
+        if tr < acc.1 {
+            acc.1 = tr;
+        }
     }
 }
 
@@ -425,17 +442,41 @@ mod tests {
         (grains, solver, at_limit, reports)
     }
 
+    /// The bits of a vector array.
+    fn bits(v: &[DVec3]) -> Vec<[u64; 3]> {
+        v.iter()
+            .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+            .collect()
+    }
+
+    /// Two runs' grains (positions, velocities, spins), springs and pair forces agree bit for
+    /// bit.
+    fn assert_same_state(
+        what: &str,
+        (ga, sa): (&Grains, &DemSolver),
+        (gb, sb): (&Grains, &DemSolver),
+    ) {
+        assert_eq!(bits(&ga.position), bits(&gb.position), "{what}: positions");
+        assert_eq!(bits(&ga.velocity), bits(&gb.velocity), "{what}: velocities");
+        let spins = |g: &Grains| g.angular_velocity.as_deref().map(bits);
+        assert_eq!(spins(ga), spins(gb), "{what}: spins");
+        assert_eq!(
+            bits(&sa.pairs.state.xi),
+            bits(&sb.pairs.state.xi),
+            "{what}: springs"
+        );
+        let forces = |s: &DemSolver| -> Vec<DVec3> {
+            s.pair_force.iter().flat_map(|p| [p.f, p.nxf]).collect()
+        };
+        assert_eq!(bits(&forces(sa)), bits(&forces(sb)), "{what}: pair forces");
+    }
+
     /// The fast pass gives the generic pass's results bit for bit (positions, velocities,
     /// spins, spring histories, pair forces, every step's limit and contact count) for viscoelastic and no damping, with and without
     /// rotation, for one and two materials, in a stirred bed where springs rotate every step
     /// and many contacts slide (checked: pairs at the Coulomb limit are counted).
     #[test]
     fn fast_pass_is_bit_identical_to_the_generic_pass() {
-        let bits = |v: &[DVec3]| -> Vec<[u64; 3]> {
-            v.iter()
-                .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
-                .collect()
-        };
         for damping in [Damping::Viscoelastic { restitution: 0.5 }, Damping::None] {
             for rotation in [true, false] {
                 for two in [false, true] {
@@ -454,16 +495,7 @@ mod tests {
                     );
                     assert_eq!(slid_a, slid_b, "{what}");
                     assert_eq!(ra, rb, "{what}: step limits and contacts");
-                    assert_eq!(bits(&ga.position), bits(&gb.position), "{what}: positions");
-                    assert_eq!(bits(&ga.velocity), bits(&gb.velocity), "{what}: velocities");
-                    if rotation {
-                        let (wa, wb) = (ga.angular_velocity.unwrap(), gb.angular_velocity.unwrap());
-                        assert_eq!(bits(&wa), bits(&wb), "{what}: spins");
-                    }
-                    assert_eq!(bits(&sa.pairs.state.xi), bits(&sb.pairs.state.xi), "{what}");
-                    let fa: Vec<DVec3> = sa.pair_force.iter().flat_map(|p| [p.f, p.nxf]).collect();
-                    let fb: Vec<DVec3> = sb.pair_force.iter().flat_map(|p| [p.f, p.nxf]).collect();
-                    assert_eq!(bits(&fa), bits(&fb), "{what}: pair forces");
+                    assert_same_state(&what, (&ga, &sa), (&gb, &sb));
                 }
             }
         }
@@ -479,11 +511,6 @@ mod tests {
             eprintln!("no AVX2 on this CPU: the four-pair pass is not used here");
             return;
         }
-        let bits = |v: &[DVec3]| -> Vec<[u64; 3]> {
-            v.iter()
-                .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
-                .collect()
-        };
         for damping in [Damping::Viscoelastic { restitution: 0.5 }, Damping::None] {
             for rotation in [true, false] {
                 let model = ContactModel {
@@ -504,16 +531,7 @@ mod tests {
                 assert_eq!(sa.pairs.len() % 4, 3, "{what}: a tail of three pairs");
                 assert_eq!(slid_a, slid_b, "{what}");
                 assert_eq!(ra, rb, "{what}: step limits and contacts");
-                assert_eq!(bits(&ga.position), bits(&gb.position), "{what}: positions");
-                assert_eq!(bits(&ga.velocity), bits(&gb.velocity), "{what}: velocities");
-                if rotation {
-                    let (wa, wb) = (ga.angular_velocity.unwrap(), gb.angular_velocity.unwrap());
-                    assert_eq!(bits(&wa), bits(&wb), "{what}: spins");
-                }
-                assert_eq!(bits(&sa.pairs.state.xi), bits(&sb.pairs.state.xi), "{what}");
-                let fa: Vec<DVec3> = sa.pair_force.iter().flat_map(|p| [p.f, p.nxf]).collect();
-                let fb: Vec<DVec3> = sb.pair_force.iter().flat_map(|p| [p.f, p.nxf]).collect();
-                assert_eq!(bits(&fa), bits(&fb), "{what}: pair forces");
+                assert_same_state(&what, (&ga, &sa), (&gb, &sb));
             }
         }
     }

@@ -374,21 +374,8 @@ impl DemSolver {
                             Some(c) => c * if ri < rj { ri } else { rj },
                             None => self.rayleigh_pair(g, i, j),
                         };
-                        acc.2 += 1;
-                        if was_[k]
-                            && local_[k]
-                            && (q.exceeds(x10)
-                                || self.config.rayleigh_fraction.is_some_and(|fr| dt > fr * tr))
-                        {
-                            acc.3.push((lo + k) as u32);
-                            continue;
-                        }
-                        if q.num * acc.0.den < acc.0.num * q.den {
-                            acc.0 = q;
-                        }
-                        if tr < acc.1 {
-                            acc.1 = tr;
-                        }
+                        let local_was = was_[k] && local_[k];
+                        self.reduce_touching(&mut acc, q, tr, local_was, (lo + k) as u32, dt, x10);
                     }
                     _ => {
                         ac[k] = false;
