@@ -7,7 +7,8 @@
 //! formed), every branch of the one-pair loop becomes a blend of the values both arms compute,
 //! pairs apart go through the same scalar `eval_apart`, and the chunk's reductions (smallest
 //! limit measure with the first on ties, smallest Rayleigh time, impact list) run lane by lane
-//! in pair order. Only the speed differs (tested against the generic pass bit for bit).
+//! in pair order. Only the speed differs (tested bit for bit against the one-pair loop and the
+//! generic pass).
 //!
 //! The grains' values are fetched with hardware gathers straight from the `DVec3` arrays
 //! (index 3 i, `DVec3` being three `f64` in a `repr(C)` struct). The gathers take raw pointers,
@@ -29,8 +30,8 @@ const _: () = assert!(core::mem::offset_of!(DVec3, z) == 16);
 /// Pairs per group.
 const LANES: usize = 4;
 
-/// True when every pair index of the chunk is a valid grain index of `g` and 3 n fits an
-/// `i32` gather index (so no gather can read outside the arrays).
+/// True when every grain index `i`, `j` of the chunk's pairs is below the arrays' length `n`
+/// and 3 n fits an `i32` gather index (so no gather can read outside the arrays).
 fn indices_in_bounds(i: &[u32], j: &[u32], n: usize) -> bool {
     if n.saturating_mul(3) >= i32::MAX as usize {
         return false;
