@@ -97,12 +97,19 @@ impl FastLaw {
         self.visco
     }
 
-    /// The constants when there is one material.
-    pub(super) fn one_pair(&self) -> Option<LawPair> {
-        match self.pairs.as_slice() {
-            [only] => Some(*only),
-            _ => None,
+    /// The constants when every grain of the pairs `i`, `j` (indices into `material`) has the
+    /// same material: always with one material, else after a check of the pairs' grains (a
+    /// scene whose grains are all of one material beside a wall material, say).
+    pub(super) fn uniform_pair(&self, material: &[u16], i: &[u32], j: &[u32]) -> Option<LawPair> {
+        if let [only] = self.pairs.as_slice() {
+            return Some(*only);
         }
+        let m = *material.get(*i.first()? as usize)?;
+        let same = i
+            .iter()
+            .chain(j)
+            .all(|&k| material.get(k as usize) == Some(&m));
+        same.then(|| self.pair(m, m))
     }
 
     /// The constants of materials `a`, `b` (no index arithmetic with one material).
@@ -366,7 +373,7 @@ mod tests {
     fn stirred_bed(
         model: ContactModel,
         rotation: bool,
-        two_materials: bool,
+        (listed, mixed): (usize, bool),
         fast: bool,
         simd: bool,
         steps: usize,
@@ -401,11 +408,11 @@ mod tests {
             if let Some(w) = grains.angular_velocity.as_mut() {
                 w[k] = 50.0 * DVec3::new(u(), u(), u());
             }
-            if two_materials && k % 3 == 1 {
+            if mixed && k % 3 == 1 {
                 grains.material[k] = 1;
             }
         }
-        let nm = if two_materials { 2 } else { 1 };
+        let nm = listed;
         let mut solver = DemSolver::new(config, mats[..nm].to_vec()).unwrap();
         assert!(solver.fast_law.is_some(), "the model takes the fast path");
         if !fast {
@@ -485,8 +492,16 @@ mod tests {
                         tangential: Some(Tangential { friction: 0.1 }),
                         ..Default::default()
                     };
-                    let (ga, sa, slid_a, ra) = stirred_bed(model, rotation, two, true, true, 40);
-                    let (gb, sb, slid_b, rb) = stirred_bed(model, rotation, two, false, true, 40);
+                    let (ga, sa, slid_a, ra) =
+                        stirred_bed(model, rotation, (1 + usize::from(two), two), true, true, 40);
+                    let (gb, sb, slid_b, rb) = stirred_bed(
+                        model,
+                        rotation,
+                        (1 + usize::from(two), two),
+                        false,
+                        true,
+                        40,
+                    );
                     let what = format!("{damping:?}, rotation {rotation}, two materials {two}");
                     assert!(sa.pairs.len() > 500, "{what}: {} pairs", sa.pairs.len());
                     assert!(
@@ -501,9 +516,10 @@ mod tests {
         }
     }
 
-    /// The four-pair AVX2 pass (`hertz_mindlin_simd`, one material) gives the one-pair loop's
-    /// results bit for bit, with and without rotation and damping, over a bed whose 1,027
-    /// pairs fill 256 groups of four and a tail of three, with pairs apart, new and sliding.
+    /// The four-pair AVX2 pass (`hertz_mindlin_simd`, grains of one material, also with a
+    /// second material listed) gives the one-pair loop's results bit for bit, with and without
+    /// rotation and damping, over a bed whose 1,027 pairs fill 256 groups of four and a tail of
+    /// three, with pairs apart, new and sliding.
     #[test]
     fn simd_pass_is_bit_identical_to_the_one_pair_loop() {
         #[cfg(target_arch = "x86_64")]
@@ -511,17 +527,27 @@ mod tests {
             eprintln!("no AVX2 on this CPU: the four-pair pass is not used here");
             return;
         }
-        for damping in [Damping::Viscoelastic { restitution: 0.5 }, Damping::None] {
+        for (damping, listed_two) in [
+            (Damping::Viscoelastic { restitution: 0.5 }, false),
+            (Damping::None, false),
+            (Damping::Viscoelastic { restitution: 0.5 }, true),
+        ] {
             for rotation in [true, false] {
                 let model = ContactModel {
                     damping,
                     tangential: Some(Tangential { friction: 0.1 }),
                     ..Default::default()
                 };
-                let (ga, sa, slid_a, ra) = stirred_bed(model, rotation, false, true, true, 40);
-                let (gb, sb, slid_b, rb) = stirred_bed(model, rotation, false, true, false, 40);
-                let what = format!("{damping:?}, rotation {rotation}");
+                // One material, or two listed (a wall's, say) with every grain of the first.
+                let mats = if listed_two { (2, false) } else { (1, false) };
+                let (ga, sa, slid_a, ra) = stirred_bed(model, rotation, mats, true, true, 40);
+                let (gb, sb, slid_b, rb) = stirred_bed(model, rotation, mats, true, false, 40);
+                let what = format!("{damping:?}, rotation {rotation}, two listed {listed_two}");
                 assert!(sa.fast_law.as_ref().is_some_and(|l| l.simd), "{what}");
+                // The kernel takes the chunk: its grains share one material.
+                let law = sa.fast_law.as_ref().unwrap();
+                let c = law.uniform_pair(&ga.material, &sa.pairs.i, &sa.pairs.j);
+                assert!(c.is_some(), "{what}");
                 assert!(sb.fast_law.as_ref().is_some_and(|l| !l.simd), "{what}");
                 let apart = sa.pairs.active.iter().filter(|a| !**a).count();
                 assert!(

@@ -1,6 +1,6 @@
 //! The fast pair pass (`hertz_mindlin_pass`) four pairs at a time with AVX2 intrinsics, for
-//! one material on x86-64 CPUs that report AVX2 at run time (`FastLaw::simd`); every other case
-//! keeps the one-pair loop.
+//! chunks whose grains share one material (`FastLaw::uniform_pair`) on x86-64 CPUs that report
+//! AVX2 at run time (`FastLaw::simd`); every other case keeps the one-pair loop.
 //!
 //! Bit-identical to `hertz_mindlin_chunk`: each lane performs the same IEEE additions,
 //! multiplications, divisions and square roots in the same order (no fused multiply-add is
@@ -75,7 +75,7 @@ fn lanes(v: __m256d) -> [f64; LANES] {
 }
 
 impl DemSolver {
-    /// `hertz_mindlin_chunk` for one material, four pairs at a time with AVX2 (the tail of
+    /// `hertz_mindlin_chunk` for grains of one material (its constants `c`), four pairs at a time with AVX2 (the tail of
     /// fewer than four pairs through the one-pair loop). Call only when the CPU has AVX2
     /// (`LaneMode::detect`).
     #[target_feature(enable = "avx,avx2")]

@@ -706,7 +706,13 @@ impl DemSolver {
                     if let Some(law) = &this.fast_law {
                         // The common law on f64 components (bit-identical to the loop below).
                         #[cfg(target_arch = "x86_64")]
-                        if let (true, Some(c)) = (law.simd, law.one_pair()) {
+                        let hi = lo + xc.len();
+                        let (pi, pj) = (&this.pairs.i[lo..hi], &this.pairs.j[lo..hi]);
+                        if let Some(c) = law
+                            .simd
+                            .then(|| law.uniform_pair(g.material, pi, pj))
+                            .flatten()
+                        {
                             // SAFETY: `law.simd` is set only where the CPU reported AVX2
                             // (`FastLaw::for_model`), the one requirement of the entry point.
                             #[allow(unsafe_code)]
