@@ -38,8 +38,9 @@ pub(super) struct FastLaw {
     visco: bool,
     /// Coulomb friction coefficient [-].
     pub(super) friction: f64,
-    /// Four pairs at a time with AVX2 (`hertz_mindlin_simd`), for one material, where the CPU
-    /// reports AVX2 (x86-64 only); the one-pair loop otherwise. Both give the same bits.
+    /// Four pairs at a time with AVX2 (`hertz_mindlin_simd`) for chunks whose grains share one
+    /// material (`uniform_pair`), where the CPU reports AVX2 (x86-64 only); the one-pair loop
+    /// otherwise. Both give the same bits.
     pub(super) simd: bool,
     /// Materials.
     nm: usize,

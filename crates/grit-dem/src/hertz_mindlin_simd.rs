@@ -64,6 +64,16 @@ fn sel(mask: __m256d, t: __m256d, f: __m256d) -> __m256d {
     _mm256_blendv_pd(f, t, mask)
 }
 
+/// `a . b` per lane as the one-pair loop writes it: `(a0 b0 + a1 b1) + a2 b2`.
+#[inline]
+#[target_feature(enable = "avx,avx2")]
+fn dot(a: [__m256d; 3], b: [__m256d; 3]) -> __m256d {
+    _mm256_add_pd(
+        _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
+        _mm256_mul_pd(a[2], b[2]),
+    )
+}
+
 /// Four lanes stored to an array.
 #[inline]
 #[target_feature(enable = "avx,avx2")]
@@ -158,10 +168,7 @@ impl DemSolver {
             let dy = _mm256_sub_pd(xi[1], xj[1]);
             let dz = _mm256_sub_pd(xi[2], xj[2]);
             let sum = _mm256_add_pd(ri, rj);
-            let dist2 = _mm256_add_pd(
-                _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
-                _mm256_mul_pd(dz, dz),
-            );
+            let dist2 = dot([dx, dy, dz], [dx, dy, dz]);
             // Apart where dist2 >= sum^2 (NaN counts as touching, as in the one-pair loop).
             let apart = lanes(_mm256_cmp_pd::<_CMP_GE_OQ>(dist2, _mm256_mul_pd(sum, sum)));
             let touching = apart.iter().any(|a| a.to_bits() == 0);
@@ -202,10 +209,7 @@ impl DemSolver {
                 let r_star = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(ri, rj), msum), inv2);
                 let m_star = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(mi, mj), sum), inv2);
                 let d = _mm256_sub_pd(sum, dist);
-                let vn = _mm256_add_pd(
-                    _mm256_add_pd(_mm256_mul_pd(rx, nx), _mm256_mul_pd(ry, ny)),
-                    _mm256_mul_pd(rz, nz),
-                );
+                let vn = dot([rx, ry, rz], [nx, ny, nz]);
                 let s = _mm256_sqrt_pd(_mm256_mul_pd(r_star, d));
                 let elastic = _mm256_mul_pd(_mm256_mul_pd(kc, s), d);
                 let eta_n = if VISCO {
@@ -247,21 +251,12 @@ impl DemSolver {
                     _mm256_set_pd(old[3].z, old[2].z, old[1].z, old[0].z),
                     zero,
                 );
-                let xn = _mm256_add_pd(
-                    _mm256_add_pd(_mm256_mul_pd(ox, nx), _mm256_mul_pd(oy, ny)),
-                    _mm256_mul_pd(oz, nz),
-                );
-                let old2 = _mm256_add_pd(
-                    _mm256_add_pd(_mm256_mul_pd(ox, ox), _mm256_mul_pd(oy, oy)),
-                    _mm256_mul_pd(oz, oz),
-                );
+                let xn = dot([ox, oy, oz], [nx, ny, nz]);
+                let old2 = dot([ox, oy, oz], [ox, oy, oz]);
                 let px = _mm256_sub_pd(ox, _mm256_mul_pd(xn, nx));
                 let py = _mm256_sub_pd(oy, _mm256_mul_pd(xn, ny));
                 let pz = _mm256_sub_pd(oz, _mm256_mul_pd(xn, nz));
-                let new2 = _mm256_add_pd(
-                    _mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py)),
-                    _mm256_mul_pd(pz, pz),
-                );
+                let new2 = dot([px, py, pz], [px, py, pz]);
                 let f = _mm256_sqrt_pd(_mm256_div_pd(old2, new2));
                 let turn = _mm256_cmp_pd::<_CMP_NEQ_UQ>(xn, zero);
                 let scale = _mm256_and_pd(turn, _mm256_cmp_pd::<_CMP_GT_OQ>(new2, zero));
@@ -278,10 +273,7 @@ impl DemSolver {
                 let fy = _mm256_sub_pd(_mm256_mul_pd(mkt, xy), _mm256_mul_pd(eta, vty));
                 let fz = _mm256_sub_pd(_mm256_mul_pd(mkt, xz), _mm256_mul_pd(eta, vtz));
                 let limit = _mm256_mul_pd(vfric, fn_total);
-                let mag2 = _mm256_add_pd(
-                    _mm256_add_pd(_mm256_mul_pd(fx, fx), _mm256_mul_pd(fy, fy)),
-                    _mm256_mul_pd(fz, fz),
-                );
+                let mag2 = dot([fx, fy, fz], [fx, fy, fz]);
                 let cap = _mm256_cmp_pd::<_CMP_GT_OQ>(mag2, _mm256_mul_pd(limit, limit));
                 let (mut fx, mut fy, mut fz) = (fx, fy, fz);
                 let (mut xx, mut xy, mut xz) = (xx, xy, xz);
@@ -323,10 +315,7 @@ impl DemSolver {
                 };
                 // Step limit from the normal speed and the Hertz energy (`Q2::new`).
                 let hertz_energy = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(kc_04, s), d), d);
-                let vn2 = _mm256_add_pd(
-                    _mm256_add_pd(_mm256_mul_pd(dvx, nx), _mm256_mul_pd(dvy, ny)),
-                    _mm256_mul_pd(dvz, nz),
-                );
+                let vn2 = dot([dvx, dvy, dvz], [nx, ny, nz]);
                 let mv2 = _mm256_add_pd(
                     _mm256_mul_pd(_mm256_mul_pd(m_star, vn2), vn2),
                     _mm256_mul_pd(splat(2.0), hertz_energy),
