@@ -89,6 +89,9 @@ fn print_phases(t: &PhaseTimings) -> String {
     )
 }
 
+/// Wall layers of the SPHERIC-2 tank and box (as in tests/src/cases/sph_spheric2.rs).
+const WALL_LAYERS: usize = 3;
+
 /// SPHERIC test 2 scene (geometry as in tests/src/cases/sph_spheric2.rs).
 fn spheric2(dx: f64, h_over_dx: f64) -> (SphSolver, Fluid, Vec<WallSet>) {
     let g: f64 = 9.81;
@@ -129,8 +132,9 @@ fn spheric2(dx: f64, h_over_dx: f64) -> (SphSolver, Fluid, Vec<WallSet>) {
         }
     }
     let walls = vec![
-        WallSet::box_tank(DVec3::ZERO, tank, dx, 3, false, [false; 3], model).expect("tank"),
-        WallSet::from_triangles(&v, &tris, dx, 3, model).expect("box"),
+        WallSet::box_tank(DVec3::ZERO, tank, dx, WALL_LAYERS, false, [false; 3], model)
+            .expect("tank"),
+        WallSet::from_triangles(&v, &tris, dx, WALL_LAYERS, model).expect("box"),
     ];
     let ext = DVec3::new(3.22 - 1.992, 1.0, depth);
     let n: Vec<usize> = (0..3)
@@ -290,8 +294,9 @@ fn options(args: &[String]) -> Result<(f64, f64, f64, Vec<usize>, usize), String
         }
     }
     let dx = parsed(args, "--dx", 0.04, |x: &f64| x.is_finite() && *x > 0.0)?;
-    // Three wall layers hold the kernel support 2h only up to h/dx = 1.5.
-    let h_over_dx = parsed(args, "--h-over-dx", 1.5, |x: &f64| *x > 0.0 && *x <= 1.5)?;
+    // The wall layers hold the kernel support 2h only up to h/dx = WALL_LAYERS / 2.
+    let most = WALL_LAYERS as f64 / 2.0;
+    let h_over_dx = parsed(args, "--h-over-dx", 1.5, |x: &f64| *x > 0.0 && *x <= most)?;
     let end_time = parsed(args, "--end-time", 1.0, |x: &f64| x.is_finite() && *x > 0.0)?;
     let max = parsed(args, "--max", 1_000_000usize, |_| true)?;
     let threads = match args.iter().position(|a| a == "--threads") {

@@ -56,17 +56,16 @@ pub(crate) struct Params {
     level_threshold: f64,
     /// Pressure threshold of the P1 first-wave arrival, Pa.
     pressure_threshold: f64,
-    /// Smoothing length over spacing h/dx (Wendland C2 support 2h); absent: 1.5, grit-sph's
-    /// default, so a parameter file without the field keeps its meaning. For the speed-accuracy
-    /// study of issue #5 (docs/PERFORMANCE.md, grit-sph Speed).
-    #[serde(default = "default_h_over_dx")]
-    h_over_dx: f64,
+    /// Smoothing length over spacing h/dx (Wendland C2 support 2h); absent: grit-sph's default
+    /// (`SphSettings::new`, 1.5), so a parameter file without the field keeps its meaning. For
+    /// the speed-accuracy study of issue #5 (docs/PERFORMANCE.md, grit-sph Speed).
+    #[serde(default)]
+    h_over_dx: Option<f64>,
 }
 
-/// The h/dx of a parameter file that does not give one: grit-sph's default.
-fn default_h_over_dx() -> f64 {
-    1.5
-}
+/// Wall layers of the tank and the box (spacing dx each): they hold the kernel support 2h only
+/// while h/dx <= WALL_LAYERS / 2.
+const WALL_LAYERS: usize = 3;
 
 /// The case (see the module documentation), at the spacing of `data/cases/sph_spheric2.ron`.
 pub struct SphSpheric2;
@@ -217,26 +216,28 @@ pub(crate) fn run_spheric2(ctx: &CaseContext, p: Params) -> Result<Vec<Observabl
         max: tank + 0.2,
         periodic: [false; 3],
     };
-    // Three wall layers (below) hold the kernel support 2h only up to h/dx = 1.5.
-    if !(p.h_over_dx > 0.0 && p.h_over_dx <= 1.5) {
-        return Err(format!(
-            "sph_spheric2: h_over_dx = {} is outside (0, 1.5]: the tank and box walls are 3 \
-             spacings thick and must hold the kernel support 2h; give a value in (0, 1.5]",
-            p.h_over_dx
-        ));
-    }
     let mut settings = SphSettings::new(dx, phase, domain);
     settings.gravity = DVec3::new(0.0, 0.0, -g);
-    settings.h_over_dx = p.h_over_dx;
+    if let Some(h) = p.h_over_dx {
+        let most = WALL_LAYERS as f64 / 2.0;
+        if !(h > 0.0 && h <= most) {
+            return Err(format!(
+                "sph_spheric2: h_over_dx = {h} is outside (0, {most}]: the tank and box walls are \
+                 {WALL_LAYERS} spacings thick and must hold the kernel support 2h; give a value \
+                 in (0, {most}] or leave the field out"
+            ));
+        }
+        settings.h_over_dx = h;
+    }
     let mut solver = SphSolver::new(settings).map_err(|e| e.to_string())?;
     let model = WallModel::Adami {
         slip: Slip::FreeSlip,
     };
     let (bv, bt) = box_mesh();
     let mut walls = vec![
-        WallSet::box_tank(DVec3::ZERO, tank, dx, 3, false, [false; 3], model)
+        WallSet::box_tank(DVec3::ZERO, tank, dx, WALL_LAYERS, false, [false; 3], model)
             .map_err(|e| e.to_string())?,
-        WallSet::from_triangles(&bv, &bt, dx, 3, model).map_err(|e| e.to_string())?,
+        WallSet::from_triangles(&bv, &bt, dx, WALL_LAYERS, model).map_err(|e| e.to_string())?,
     ];
     // Front-face (+x) particles of the box within the support of P1.
     let p1 = DVec3::from(P1);
@@ -357,8 +358,8 @@ mod tests {
         };
         let phase = FluidPhase::tait_water(30.0, 1e-3, 0.02);
         let default = SphSettings::new(p.spacing, phase, domain).h_over_dx;
-        assert_eq!(p.h_over_dx, 1.5);
-        assert_eq!(p.h_over_dx, default);
+        assert_eq!(p.h_over_dx, None);
+        assert_eq!(default, 1.5);
     }
 
     /// An h/dx whose support 2h reaches past the 3 wall layers is refused with the value named,
@@ -368,7 +369,7 @@ mod tests {
         let ctx = CaseContext::workspace(true);
         for bad in [1.6, 0.0, -1.0, f64::NAN] {
             let mut p: Params = ctx.load_params("sph_spheric2").expect("params");
-            p.h_over_dx = bad;
+            p.h_over_dx = Some(bad);
             let e = run_spheric2(&ctx, p).expect_err("must refuse");
             assert!(e.contains("h_over_dx"), "{e}");
         }
