@@ -27,7 +27,10 @@ pub(crate) struct PhaseConst {
 
 /// Per-particle data of the pair loop, copied into the fluid grid's cell order once per
 /// evaluation so that a gather streams one array (`PairContext::packed`, indexed by slot).
+/// `repr(C)`: 64 bytes in field order, which the AVX2 kernel (`fluid_pair_simd.rs`) reads as
+/// two 256-bit halves.
 #[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
 pub(crate) struct PairData {
     /// Velocity, m/s.
     pub velocity: DVec3,

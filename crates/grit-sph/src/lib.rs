@@ -53,6 +53,7 @@ pub mod density_diffusion;
 pub mod eos;
 pub mod error;
 pub mod fluid;
+mod fluid_pair_simd;
 mod fluid_rates;
 pub mod mie_gruneisen;
 pub mod monaghan_kajtar;

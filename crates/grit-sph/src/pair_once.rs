@@ -15,6 +15,7 @@
 //! keep their bits; the wall-force phase no longer queries the fluid grid at all.
 
 use crate::cell_grid::CellGrid;
+use crate::fluid_pair_simd::{Candidates, FluidSimd};
 use crate::fluid_rates::{PairContext, Rates};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -58,6 +59,8 @@ pub(crate) struct ChunkOut {
     fluid: Vec<FluidShare>,
     /// Wall-particle forces, in pair order.
     wall: Vec<WallShare>,
+    /// One particle's fluid candidates (the AVX2 path's buffer).
+    candidates: Candidates,
 }
 
 /// Scratch memory of the pass: one [`ChunkOut`] per chunk, and one accumulator (one entry
@@ -79,10 +82,12 @@ pub(crate) struct PassOutput {
 
 impl ChunkOut {
     /// Evaluates slots `first..end`; `acc` (one entry per slot, all with `pairs == 0` on entry
-    /// and on return) accumulates the other sides, `touched` lists the slots reached.
+    /// and on return) accumulates the other sides, `touched` lists the slots reached. With
+    /// `simd` the fluid pairs go through the AVX2 kernel (`fluid_pair_simd.rs`, bit-identical).
     fn fill(
         &mut self,
         ctx: &PairContext,
+        simd: Option<&FluidSimd>,
         first: usize,
         end: usize,
         acc: &mut [FluidShare],
@@ -101,22 +106,33 @@ impl ChunkOut {
             let xi = ctx.position[i];
             let me = ctx.packed[k];
             let ci = &ctx.phases[ctx.phase[i] as usize];
-            grid.for_each_slot_from(xi, support, k + 1, |l, j, d, r2| {
-                if r2 > 0.0 && !ctx.occlusion.blocks_fluid(i, j, d) {
-                    let mut other = Rates::default();
-                    let pl = &ctx.packed[l];
-                    ctx.fluid_pair::<true>(i, j, &me, pl, ci, d, r2, &mut out, &mut other);
-                    out.neighbours += 1;
-                    let a = &mut acc[l];
-                    if a.pairs == 0 {
-                        touched.push(l as u32);
+            if let Some(simd) = simd {
+                let cand = &mut self.candidates;
+                cand.clear();
+                grid.for_each_slot_from(xi, support, k + 1, |l, j, d, r2| {
+                    if r2 > 0.0 && !ctx.occlusion.blocks_fluid(i, j, d) {
+                        cand.push(l, j, d, r2);
                     }
-                    a.acceleration += other.acceleration;
-                    a.density_rate += other.density_rate;
-                    a.energy_rate += other.energy_rate;
-                    a.pairs += 1;
-                }
-            });
+                });
+                simd.fluid_pairs(ctx, i, &me, ci, cand, &mut out, acc, touched);
+            } else {
+                grid.for_each_slot_from(xi, support, k + 1, |l, j, d, r2| {
+                    if r2 > 0.0 && !ctx.occlusion.blocks_fluid(i, j, d) {
+                        let mut other = Rates::default();
+                        let pl = &ctx.packed[l];
+                        ctx.fluid_pair::<true>(i, j, &me, pl, ci, d, r2, &mut out, &mut other);
+                        out.neighbours += 1;
+                        let a = &mut acc[l];
+                        if a.pairs == 0 {
+                            touched.push(l as u32);
+                        }
+                        a.acceleration += other.acceleration;
+                        a.density_rate += other.density_rate;
+                        a.energy_rate += other.energy_rate;
+                        a.pairs += 1;
+                    }
+                });
+            }
             for (s, (wall, wgrid)) in ctx.walls.iter().zip(ctx.wall_grids).enumerate() {
                 wgrid.for_each_within(&wall.position, xi, support, |w, d, r2| {
                     if r2 > 0.0 {
@@ -144,8 +160,20 @@ impl ChunkOut {
     }
 }
 
-/// Runs the pass over all fluid particles of `ctx` (see the module documentation).
+/// Runs the pass over all fluid particles of `ctx` (see the module documentation), the fluid
+/// pairs through the AVX2 kernel where the CPU and the settings allow ([`FluidSimd::plan`],
+/// decided once per pass).
 pub(crate) fn evaluate(ctx: &PairContext, scratch: &mut PairOnceScratch) -> PassOutput {
+    evaluate_with(ctx, scratch, FluidSimd::plan(ctx).as_ref())
+}
+
+/// [`evaluate`] with the fluid-pair path given: the AVX2 kernel with `Some`, the scalar loop
+/// with `None`.
+pub(crate) fn evaluate_with(
+    ctx: &PairContext,
+    scratch: &mut PairOnceScratch,
+    simd: Option<&FluidSimd>,
+) -> PassOutput {
     let n = ctx.position.len();
     let nchunks = n.div_ceil(CHUNK);
     scratch.chunks.resize_with(nchunks, ChunkOut::default);
@@ -169,7 +197,7 @@ pub(crate) fn evaluate(ctx: &PairContext, scratch: &mut PairOnceScratch) -> Pass
         .for_each(|(g, (group, (acc, touched)))| {
             for (c, out) in group.iter_mut().enumerate() {
                 let first = (g * per + c) * CHUNK;
-                out.fill(ctx, first, (first + CHUNK).min(n), acc, touched);
+                out.fill(ctx, simd, first, (first + CHUNK).min(n), acc, touched);
             }
         });
     // Own sides by slot, then the chunks' shares in chunk order (at most one share per slot

@@ -1,0 +1,817 @@
+//! The fluid-fluid pairs of the pair-once force pass (`pair_once.rs`) four at a time with AVX2
+//! intrinsics, for the common settings (one phase, continuity density, density diffusion
+//! none / Molteni-Colagrossi / Fourtakas, any artificial and laminar viscosity) on x86-64 CPUs
+//! that report AVX2 at run time ([`FluidSimd::plan`], decided once per pass); every other
+//! setting, and every other CPU, keeps the scalar `PairContext::fluid_pair` loop.
+//!
+//! Bit-identical to the scalar loop: the particle's accepted candidates (the same filter in
+//! the same order: `r2 > 0` and not occluded) are collected first ([`Candidates`]); each lane
+//! then performs the IEEE operations of `fluid_pair::<true>` on one pair in the same order
+//! (no fused multiply-add is formed; the kernel's `q >= 2` and the viscosity's `vr < 0` become
+//! blends of values both arms compute), and the pairs' terms are added to the particle's own
+//! rates and to the other particle's accumulator lane by lane in pair order, exactly the
+//! scalar additions. The fewer than four pairs left over go through the scalar `fluid_pair`.
+//! Tested bit for bit against the scalar loop and the scalar pass (module tests).
+//!
+//! The neighbours' 64-byte [`PairData`] records are read as two unaligned 256-bit loads each
+//! and transposed in registers (no gathers: every record is one contiguous `repr(C)` struct).
+//! The loads take raw pointers, which is why this file allows `unsafe`: each record pointer
+//! comes from a bounds-checked `&ctx.packed[l]` reference (64 bytes, asserted below), and each
+//! candidate load from a bounds-checked 4-element subslice; each block says so.
+
+#![allow(unsafe_code)]
+
+use crate::fluid_rates::{PairContext, PairData, PhaseConst, Rates};
+use crate::pair_once::FluidShare;
+use crate::settings::{DensityDiffusion, DensityMethod};
+use crate::wendland::WendlandC2;
+use glam::DVec3;
+
+// The kernel reads a record as [vx, vy, vz, p/rho^2] and [1/rho, rho, m, c].
+const _: () = assert!(core::mem::size_of::<PairData>() == 64);
+const _: () = assert!(core::mem::offset_of!(PairData, velocity) == 0);
+const _: () = assert!(core::mem::offset_of!(DVec3, y) == 8);
+const _: () = assert!(core::mem::offset_of!(DVec3, z) == 16);
+const _: () = assert!(core::mem::offset_of!(PairData, p_over_rho2) == 24);
+const _: () = assert!(core::mem::offset_of!(PairData, inv_density) == 32);
+const _: () = assert!(core::mem::offset_of!(PairData, density) == 40);
+const _: () = assert!(core::mem::offset_of!(PairData, mass) == 48);
+const _: () = assert!(core::mem::offset_of!(PairData, sound) == 56);
+
+/// Pairs per group.
+const LANES: usize = 4;
+
+/// The accepted fluid candidates of one particle k (slots l > k, in the grid's visit order),
+/// structure of arrays; kept between particles so its vectors keep their capacity.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Candidates {
+    /// Slot l of the neighbour in the fluid grid's cell order.
+    slot: Vec<u32>,
+    /// Particle index j of the neighbour.
+    index: Vec<u32>,
+    /// `x_i - x_j` (minimum image), m, per axis.
+    dx: Vec<f64>,
+    dy: Vec<f64>,
+    dz: Vec<f64>,
+    /// `|x_i - x_j|^2`, m^2.
+    r2: Vec<f64>,
+}
+
+impl Candidates {
+    /// Empties the list (capacity kept).
+    pub(crate) fn clear(&mut self) {
+        self.slot.clear();
+        self.index.clear();
+        self.dx.clear();
+        self.dy.clear();
+        self.dz.clear();
+        self.r2.clear();
+    }
+
+    /// Appends the pair with neighbour slot `l`, index `j`, `d = x_i - x_j` (m), `r2 = |d|^2` (m^2).
+    #[inline]
+    pub(crate) fn push(&mut self, l: usize, j: usize, d: DVec3, r2: f64) {
+        self.slot.push(l as u32);
+        self.index.push(j as u32);
+        self.dx.push(d.x);
+        self.dy.push(d.y);
+        self.dz.push(d.z);
+        self.r2.push(r2);
+    }
+
+    /// Number of candidates.
+    pub(crate) fn len(&self) -> usize {
+        self.slot.len()
+    }
+}
+
+/// The density diffusion variants the kernel serves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Diffusion {
+    None,
+    MolteniColagrossi,
+    Fourtakas,
+}
+
+/// Per-pass constants of the AVX2 fluid-pair kernel; exists only for supported settings (and,
+/// through [`FluidSimd::plan`], only where the CPU has AVX2).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FluidSimd {
+    /// Set only by [`FluidSimd::plan`] after the run-time check: the CPU has AVX and AVX2.
+    avx2: bool,
+    diffusion: Diffusion,
+    /// Laminar (Morris) term present: mu_i + mu_j > 0.
+    viscous: bool,
+    /// Artificial viscosity present: alpha != 0.
+    artificial: bool,
+    /// Kernel: `-5 * 21/(16 pi h^3)` (1/m^3) and 1/h (1/m), as `WendlandC2::gradient` uses them.
+    m5a: f64,
+    inv_h: f64,
+    /// `0.01 h^2`, m^2.
+    eta2: f64,
+    /// `alpha h` (alpha = mean of the pair's coefficients), m.
+    alpha_h: f64,
+    /// `mu_i + mu_j`, Pa s.
+    mu_sum: f64,
+    /// `delta h c0 2`, m^2/s.
+    diff_k: f64,
+    /// `-rho0`, kg/m^3, and `c0^2`, m^2/s^2 (Fourtakas' hydrostatic part).
+    neg_rho0: f64,
+    c02: f64,
+    /// Gravity, m/s^2.
+    gravity: DVec3,
+}
+
+/// `-5 alpha` and `1/h` of `WendlandC2::new(h)`, operation for operation, or `None` when
+/// `kernel` is not what `WendlandC2::new` gives or its gradient does not reproduce
+/// `r * (m5a t^3 / h^2)` bit for bit at a few radii (then the scalar path is used).
+fn kernel_constants(kernel: &WendlandC2) -> Option<(f64, f64)> {
+    let h = kernel.h;
+    if !(h.is_finite() && h > 0.0) || *kernel != WendlandC2::new(h) {
+        return None;
+    }
+    let alpha = 21.0 / (16.0 * std::f64::consts::PI * h * h * h);
+    let (m5a, inv_h) = (-5.0 * alpha, 1.0 / h);
+    let replica = |r: f64| {
+        let q = r * inv_h;
+        let t = 1.0 - 0.5 * q;
+        r * (m5a * t * t * t * inv_h * inv_h)
+    };
+    let same = [0.1, 0.5, 0.77, 1.0, 1.3, 1.9, 1.999].iter().all(|&f| {
+        let r = f * h;
+        replica(r).to_bits() == kernel.gradient(DVec3::new(r, 0.0, 0.0), r).x.to_bits()
+    });
+    same.then_some((m5a, inv_h))
+}
+
+/// Whether this CPU runs the kernel (checked once per pass by [`FluidSimd::plan`]).
+fn avx2_detected() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+impl FluidSimd {
+    /// The kernel's constants for this pass, or `None` (scalar path) when the CPU lacks AVX2
+    /// or the settings are not served (see [`FluidSimd::for_settings`]).
+    pub(crate) fn plan(ctx: &PairContext) -> Option<Self> {
+        if !avx2_detected() {
+            return None;
+        }
+        Self::for_settings(ctx).map(|s| Self { avx2: true, ..s })
+    }
+
+    /// The constants for supported settings: a single phase, continuity density, diffusion
+    /// none / Molteni-Colagrossi / Fourtakas, the kernel `WendlandC2::new(h)`. `None` otherwise.
+    /// Without [`FluidSimd::plan`]'s check the constants run the scalar loop only.
+    pub(crate) fn for_settings(ctx: &PairContext) -> Option<Self> {
+        if !ctx.single_phase || ctx.density_method != DensityMethod::Continuity {
+            return None;
+        }
+        let ci: &PhaseConst = ctx.phases.first()?;
+        let (diffusion, delta) = match ctx.diffusion {
+            DensityDiffusion::None => (Diffusion::None, 0.0),
+            DensityDiffusion::MolteniColagrossi { delta } => (Diffusion::MolteniColagrossi, delta),
+            DensityDiffusion::Fourtakas { delta } => (Diffusion::Fourtakas, delta),
+            DensityDiffusion::Antuono { .. } => return None,
+        };
+        let (m5a, inv_h) = kernel_constants(&ctx.kernel)?;
+        let h = ctx.kernel.h;
+        // Every constant below is the prefix the scalar code evaluates left to right.
+        let alpha = 0.5 * (ci.alpha + ci.alpha);
+        Some(Self {
+            avx2: false,
+            diffusion,
+            viscous: ci.mu > 0.0,
+            artificial: alpha != 0.0,
+            m5a,
+            inv_h,
+            eta2: ctx.eta2,
+            alpha_h: alpha * h,
+            mu_sum: ci.mu + ci.mu,
+            diff_k: delta * h * ci.c0 * 2.0,
+            neg_rho0: -ci.rho0,
+            c02: ci.c0 * ci.c0,
+            gravity: ctx.gravity,
+        })
+    }
+
+    /// Evaluates the candidates `cand` of fluid particle i (its data `me`, phase constants
+    /// `ci`), adding its own side to `out` and the other sides to `acc[l]` (pushing `l` to
+    /// `touched` on first touch), in pair order: exactly what the scalar loop of
+    /// `ChunkOut::fill` does with the same candidates, bit for bit.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn fluid_pairs(
+        &self,
+        ctx: &PairContext,
+        i: usize,
+        me: &PairData,
+        ci: &PhaseConst,
+        cand: &Candidates,
+        out: &mut Rates,
+        acc: &mut [FluidShare],
+        touched: &mut Vec<u32>,
+    ) {
+        #[allow(unused_mut)]
+        let mut done = 0;
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is true only when `plan` found AVX and AVX2 on this CPU.
+            done = unsafe { avx2::fluid_pairs(self, ctx, me, cand, out, acc, touched) };
+        }
+        scalar_pairs(ctx, i, me, ci, cand, done, out, acc, touched);
+    }
+}
+
+/// The scalar loop of `ChunkOut::fill` over candidates `from..`: `fluid_pair::<true>` per pair,
+/// the other side added to `acc[l]`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub(crate) fn scalar_pairs(
+    ctx: &PairContext,
+    i: usize,
+    me: &PairData,
+    ci: &PhaseConst,
+    cand: &Candidates,
+    from: usize,
+    out: &mut Rates,
+    acc: &mut [FluidShare],
+    touched: &mut Vec<u32>,
+) {
+    for c in from..cand.len() {
+        let (l, j) = (cand.slot[c] as usize, cand.index[c] as usize);
+        let d = DVec3::new(cand.dx[c], cand.dy[c], cand.dz[c]);
+        let mut other = Rates::default();
+        let pl = &ctx.packed[l];
+        ctx.fluid_pair::<true>(i, j, me, pl, ci, d, cand.r2[c], out, &mut other);
+        out.neighbours += 1;
+        let a = &mut acc[l];
+        if a.pairs == 0 {
+            touched.push(l as u32);
+        }
+        a.acceleration += other.acceleration;
+        a.density_rate += other.density_rate;
+        a.energy_rate += other.energy_rate;
+        a.pairs += 1;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Candidates, Diffusion, FluidSimd, LANES};
+    use crate::fluid_rates::{PairContext, PairData, Rates};
+    use crate::pair_once::FluidShare;
+    use core::arch::x86_64::*;
+
+    /// `mask ? t : f` per lane (mask lanes all ones or all zeros).
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn sel(mask: __m256d, t: __m256d, f: __m256d) -> __m256d {
+        _mm256_blendv_pd(f, t, mask)
+    }
+
+    /// `a . b` per lane as glam's `DVec3::dot` computes it: `(a0 b0 + a1 b1) + a2 b2`.
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn dot(a: [__m256d; 3], b: [__m256d; 3]) -> __m256d {
+        _mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
+            _mm256_mul_pd(a[2], b[2]),
+        )
+    }
+
+    /// Four lanes stored to an array.
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn lanes(v: __m256d) -> [f64; LANES] {
+        let mut out = [0.0; LANES];
+        // SAFETY: `out` holds four f64 (unaligned store).
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), v) };
+        out
+    }
+
+    /// Four consecutive values `v[o..o + 4]` (panics if out of range, which the caller's
+    /// `o + 4 <= len` excludes).
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn load4(v: &[f64], o: usize) -> __m256d {
+        let s = &v[o..o + LANES];
+        // SAFETY: `s` is a bounds-checked subslice of four f64 (unaligned load).
+        unsafe { _mm256_loadu_pd(s.as_ptr()) }
+    }
+
+    /// The two 256-bit halves of a record: `[vx, vy, vz, p/rho^2]`, `[1/rho, rho, m, c]`.
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn halves(r: &PairData) -> (__m256d, __m256d) {
+        let p = r as *const PairData as *const f64;
+        // SAFETY: `r` is a reference to a 64-byte `repr(C)` record of eight f64 (asserted at
+        // the top of the file), so both unaligned 32-byte loads lie inside it.
+        unsafe { (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4))) }
+    }
+
+    /// Columns of the 4 x 4 matrix with rows `r` (lane k of column c = `r[k][c]`).
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn transpose(r: [__m256d; 4]) -> [__m256d; 4] {
+        let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+        let t1 = _mm256_unpackhi_pd(r[0], r[1]);
+        let t2 = _mm256_unpacklo_pd(r[2], r[3]);
+        let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+        [
+            _mm256_permute2f128_pd::<0x20>(t0, t2),
+            _mm256_permute2f128_pd::<0x20>(t1, t3),
+            _mm256_permute2f128_pd::<0x31>(t0, t2),
+            _mm256_permute2f128_pd::<0x31>(t1, t3),
+        ]
+    }
+
+    /// Groups of four candidates through the vector kernel; returns how many candidates were
+    /// done (a multiple of four; the rest is left to the scalar loop).
+    ///
+    /// # Safety
+    /// The CPU must have AVX and AVX2.
+    #[target_feature(enable = "avx,avx2")]
+    pub(super) unsafe fn fluid_pairs(
+        s: &FluidSimd,
+        ctx: &PairContext,
+        me: &PairData,
+        cand: &Candidates,
+        out: &mut Rates,
+        acc: &mut [FluidShare],
+        touched: &mut Vec<u32>,
+    ) -> usize {
+        match (s.viscous, s.diffusion) {
+            (false, Diffusion::None) => group::<false, 0>(s, ctx, me, cand, out, acc, touched),
+            (false, Diffusion::MolteniColagrossi) => {
+                group::<false, 1>(s, ctx, me, cand, out, acc, touched)
+            }
+            (false, Diffusion::Fourtakas) => group::<false, 2>(s, ctx, me, cand, out, acc, touched),
+            (true, Diffusion::None) => group::<true, 0>(s, ctx, me, cand, out, acc, touched),
+            (true, Diffusion::MolteniColagrossi) => {
+                group::<true, 1>(s, ctx, me, cand, out, acc, touched)
+            }
+            (true, Diffusion::Fourtakas) => group::<true, 2>(s, ctx, me, cand, out, acc, touched),
+        }
+    }
+
+    /// The kernel with the laminar term (`MU`) and diffusion `DIFF` (0 none, 1
+    /// Molteni-Colagrossi, 2 Fourtakas) fixed. Each line names the scalar expression of
+    /// `PairContext::fluid_pair` it evaluates (same operands, same order).
+    #[target_feature(enable = "avx,avx2")]
+    fn group<const MU: bool, const DIFF: u8>(
+        s: &FluidSimd,
+        ctx: &PairContext,
+        me: &PairData,
+        cand: &Candidates,
+        out: &mut Rates,
+        acc: &mut [FluidShare],
+        touched: &mut Vec<u32>,
+    ) -> usize {
+        let n = cand.len();
+        let groups = n / LANES;
+        let splat = |x: f64| _mm256_set1_pd(x);
+        let zero = _mm256_setzero_pd();
+        let sign = splat(-0.0);
+        let neg = |v: __m256d| _mm256_xor_pd(v, sign);
+        let (one, half, two) = (splat(1.0), splat(0.5), splat(2.0));
+        let (m5a, inv_h, eta2) = (splat(s.m5a), splat(s.inv_h), splat(s.eta2));
+        let (alpha_h, mu_sum, diff_k) = (splat(s.alpha_h), splat(s.mu_sum), splat(s.diff_k));
+        let (neg_rho0, c02) = (splat(s.neg_rho0), splat(s.c02));
+        let g = [splat(s.gravity.x), splat(s.gravity.y), splat(s.gravity.z)];
+        // Particle i's side (`me`), and its per-pair factors that involve i only.
+        let vi = [
+            splat(me.velocity.x),
+            splat(me.velocity.y),
+            splat(me.velocity.z),
+        ];
+        let (p_i, inv_i, rho_i, c_i) = (
+            splat(me.p_over_rho2),
+            splat(me.inv_density),
+            splat(me.density),
+            splat(me.sound),
+        );
+        let m_i = splat(me.mass);
+        let half_m_i = splat(0.5 * me.mass);
+        let mi_mu = splat(me.mass * s.mu_sum);
+        let v_i = splat(me.mass * me.inv_density);
+        for q in 0..groups {
+            let o = q * LANES;
+            let ls = [
+                cand.slot[o] as usize,
+                cand.slot[o + 1] as usize,
+                cand.slot[o + 2] as usize,
+                cand.slot[o + 3] as usize,
+            ];
+            let recs = [
+                &ctx.packed[ls[0]],
+                &ctx.packed[ls[1]],
+                &ctx.packed[ls[2]],
+                &ctx.packed[ls[3]],
+            ];
+            let (a0, b0) = halves(recs[0]);
+            let (a1, b1) = halves(recs[1]);
+            let (a2, b2) = halves(recs[2]);
+            let (a3, b3) = halves(recs[3]);
+            let [vjx, vjy, vjz, p_j] = transpose([a0, a1, a2, a3]);
+            let [inv_j, rho_j, m_j, c_j] = transpose([b0, b1, b2, b3]);
+            let d = [load4(&cand.dx, o), load4(&cand.dy, o), load4(&cand.dz, o)];
+            let r2 = load4(&cand.r2, o);
+            // WendlandC2::gradient(d, sqrt(r2)): zero where q >= 2.
+            let q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
+            let outside = _mm256_cmp_pd::<_CMP_GE_OQ>(q, two);
+            let t = _mm256_sub_pd(one, _mm256_mul_pd(half, q));
+            let f = _mm256_mul_pd(
+                _mm256_mul_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(m5a, t), t), t),
+                    inv_h,
+                ),
+                inv_h,
+            );
+            let grad = [
+                sel(outside, zero, _mm256_mul_pd(d[0], f)),
+                sel(outside, zero, _mm256_mul_pd(d[1], f)),
+                sel(outside, zero, _mm256_mul_pd(d[2], f)),
+            ];
+            // v_ij = me.velocity - pj.velocity; vdg = v_ij . grad.
+            let vij = [
+                _mm256_sub_pd(vi[0], vjx),
+                _mm256_sub_pd(vi[1], vjy),
+                _mm256_sub_pd(vi[2], vjz),
+            ];
+            let vdg = dot(vij, grad);
+            // out.density_rate += m_j vdg; out_j.density_rate += m_i vdg.
+            let own_dr = _mm256_mul_pd(m_j, vdg);
+            let oth_dr = _mm256_mul_pd(m_i, vdg);
+            // inv_r2e = 1 / (r2 + eta2).
+            let inv_r2e = _mm256_div_pd(one, _mm256_add_pd(r2, eta2));
+            // visc = alpha h (c_i + c_j) (-vr) inv_r2e / (rho_i + rho_j) where vr < 0, else 0.
+            let visc = if s.artificial {
+                let vr = dot(vij, d);
+                let v = _mm256_div_pd(
+                    _mm256_mul_pd(
+                        _mm256_mul_pd(_mm256_mul_pd(alpha_h, _mm256_add_pd(c_i, c_j)), neg(vr)),
+                        inv_r2e,
+                    ),
+                    _mm256_add_pd(rho_i, rho_j),
+                );
+                sel(_mm256_cmp_pd::<_CMP_LT_OQ>(vr, zero), v, zero)
+            } else {
+                zero
+            };
+            // pterm = p_i + p_j + visc.
+            let pterm = _mm256_add_pd(_mm256_add_pd(p_i, p_j), visc);
+            // out.acceleration -= grad (m_j pterm); out_j.acceleration += grad (m_i pterm).
+            let own_s = _mm256_mul_pd(m_j, pterm);
+            let oth_s = _mm256_mul_pd(m_i, pterm);
+            let own_p = [
+                _mm256_mul_pd(grad[0], own_s),
+                _mm256_mul_pd(grad[1], own_s),
+                _mm256_mul_pd(grad[2], own_s),
+            ];
+            let mut oth_a = [
+                _mm256_add_pd(zero, _mm256_mul_pd(grad[0], oth_s)),
+                _mm256_add_pd(zero, _mm256_mul_pd(grad[1], oth_s)),
+                _mm256_add_pd(zero, _mm256_mul_pd(grad[2], oth_s)),
+            ];
+            // energy += 0.5 m pterm vdg (each side).
+            let own_e = _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(half, m_j), pterm), vdg);
+            let oth_e = _mm256_add_pd(zero, _mm256_mul_pd(_mm256_mul_pd(half_m_i, pterm), vdg));
+            let r_dot_grad = dot(d, grad);
+            // Morris: out += v_ij (m_j mu_sum inv_i inv_j rdg inv_r2e); out_j -= v_ij (m_i
+            // mu_sum inv_j inv_i rdg inv_r2e).
+            let mut own_lam = [zero; 3];
+            if MU {
+                let own_c = _mm256_mul_pd(
+                    _mm256_mul_pd(
+                        _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(m_j, mu_sum), inv_i), inv_j),
+                        r_dot_grad,
+                    ),
+                    inv_r2e,
+                );
+                let oth_c = _mm256_mul_pd(
+                    _mm256_mul_pd(
+                        _mm256_mul_pd(_mm256_mul_pd(mi_mu, inv_j), inv_i),
+                        r_dot_grad,
+                    ),
+                    inv_r2e,
+                );
+                for a in 0..3 {
+                    own_lam[a] = _mm256_mul_pd(vij[a], own_c);
+                    oth_a[a] = _mm256_sub_pd(oth_a[a], _mm256_mul_pd(vij[a], oth_c));
+                }
+            }
+            // Diffusion: K (rho_j - rho_i [- hydro]) (-rdg) inv_r2e v_j and the mirror for j.
+            let mut own_diff = zero;
+            let mut oth_dr = _mm256_add_pd(zero, oth_dr);
+            if DIFF != 0 {
+                let v_j = _mm256_mul_pd(m_j, inv_j);
+                let (mut dji, mut dij) = (_mm256_sub_pd(rho_j, rho_i), _mm256_sub_pd(rho_i, rho_j));
+                if DIFF == 2 {
+                    // hydro = -rho0 (g . d) / c0^2; j's hydro_j = -rho0 (-(g . d)) / c0^2 is
+                    // exactly -hydro (IEEE products and quotients are sign-symmetric).
+                    let hydro = _mm256_div_pd(_mm256_mul_pd(neg_rho0, dot(g, d)), c02);
+                    dji = _mm256_sub_pd(dji, hydro);
+                    dij = _mm256_sub_pd(dij, neg(hydro));
+                }
+                let mrdg = neg(r_dot_grad);
+                own_diff = _mm256_mul_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(diff_k, dji), mrdg), inv_r2e),
+                    v_j,
+                );
+                let oth_diff = _mm256_mul_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(diff_k, dij), mrdg), inv_r2e),
+                    v_i,
+                );
+                oth_dr = _mm256_add_pd(oth_dr, oth_diff);
+            }
+            // Lane by lane in pair order: the scalar loop's additions.
+            let (own_dr, own_e, own_diff) = (lanes(own_dr), lanes(own_e), lanes(own_diff));
+            let own_p = [lanes(own_p[0]), lanes(own_p[1]), lanes(own_p[2])];
+            let own_lam = [lanes(own_lam[0]), lanes(own_lam[1]), lanes(own_lam[2])];
+            let oth_a = [lanes(oth_a[0]), lanes(oth_a[1]), lanes(oth_a[2])];
+            let (oth_dr, oth_e) = (lanes(oth_dr), lanes(oth_e));
+            for k in 0..LANES {
+                out.density_rate += own_dr[k];
+                out.acceleration.x -= own_p[0][k];
+                out.acceleration.y -= own_p[1][k];
+                out.acceleration.z -= own_p[2][k];
+                out.energy_rate += own_e[k];
+                if MU {
+                    out.acceleration.x += own_lam[0][k];
+                    out.acceleration.y += own_lam[1][k];
+                    out.acceleration.z += own_lam[2][k];
+                }
+                if DIFF != 0 {
+                    out.density_rate += own_diff[k];
+                }
+                out.neighbours += 1;
+                let a = &mut acc[ls[k]];
+                if a.pairs == 0 {
+                    touched.push(ls[k] as u32);
+                }
+                a.acceleration.x += oth_a[0][k];
+                a.acceleration.y += oth_a[1][k];
+                a.acceleration.z += oth_a[2][k];
+                a.density_rate += oth_dr[k];
+                a.energy_rate += oth_e[k];
+                a.pairs += 1;
+            }
+        }
+        groups * LANES
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Candidates, FluidSimd, avx2_detected, scalar_pairs};
+    use crate::fluid_rates::Rates;
+    use crate::pair_once::{FluidShare, PairOnceScratch, evaluate_with};
+    use crate::*;
+    use glam::DVec3;
+
+    /// Pseudo-random numbers in [-0.5, 0.5) (64-bit LCG, Knuth's MMIX constants).
+    fn lcg(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed;
+        move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        }
+    }
+
+    fn phase(mu: f64, alpha: f64) -> FluidPhase {
+        FluidPhase {
+            rest_density: 1000.0,
+            eos: Eos::Tait {
+                gamma: 7.0,
+                sound_speed: SoundSpeed::Given(20.0),
+            },
+            viscosity: Viscosity {
+                dynamic: mu,
+                artificial_alpha: alpha,
+            },
+            pressure_floor: None,
+        }
+    }
+
+    /// A jittered block with random velocities and densities in a closed Adami tank (several
+    /// 256-slot chunks), plus a particle doubled (r = 0, skipped by both paths) and one at
+    /// almost exactly the support radius of another.
+    fn scene(
+        diffusion: DensityDiffusion,
+        mu: f64,
+        alpha: f64,
+        phases: usize,
+        density: DensityMethod,
+    ) -> (SphSolver, Fluid, Vec<WallSet>) {
+        let dx = 0.02;
+        let tank = DVec3::new(0.24, 0.2, 0.2);
+        let domain = Domain {
+            min: DVec3::splat(-0.1),
+            max: tank + 0.1,
+            periodic: [false; 3],
+        };
+        let mut s = SphSettings::new(dx, phase(mu, alpha), domain);
+        for _ in 1..phases {
+            s.phases.push(phase(2.0 * mu, alpha));
+        }
+        s.diffusion = diffusion;
+        s.density = density;
+        let solver = SphSolver::new(s).unwrap();
+        let h = solver.smoothing_length();
+        let walls = vec![
+            WallSet::box_tank(
+                DVec3::ZERO,
+                tank,
+                dx,
+                3,
+                false,
+                [false; 3],
+                WallModel::Adami { slip: Slip::NoSlip },
+            )
+            .unwrap(),
+        ];
+        let mut fluid = Fluid::new();
+        let mut rnd = lcg(11);
+        for k in 0..5 {
+            for j in 0..10 {
+                for i in 0..12 {
+                    let x = (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * dx
+                        + DVec3::new(rnd(), rnd(), rnd()) * 0.1 * dx;
+                    let rho = 1000.0 * (1.0 + 0.01 * rnd());
+                    let vel = DVec3::new(rnd(), rnd(), rnd()) * 0.5;
+                    let ph = u8::from(phases > 1 && i >= 6);
+                    fluid.push(x, vel, rho, rho * dx * dx * dx, ph);
+                }
+            }
+        }
+        let x0 = fluid.position[17];
+        fluid.push(x0, DVec3::X, 1001.0, 1000.0 * dx * dx * dx, 0);
+        // Just inside the support radius 2h of particle 40 (along z, above the block).
+        let x1 = fluid.position[40] + DVec3::new(0.0, 0.0, 2.0 * h * (1.0 - 1e-15));
+        fluid.push(x1, -DVec3::Z, 999.0, 1000.0 * dx * dx * dx, 0);
+        (solver, fluid, walls)
+    }
+
+    fn same_rates(a: &[Rates], b: &[Rates], what: &str) {
+        assert_eq!(a.len(), b.len());
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            let bits = |r: &Rates| {
+                [
+                    r.acceleration.x.to_bits(),
+                    r.acceleration.y.to_bits(),
+                    r.acceleration.z.to_bits(),
+                    r.density_rate.to_bits(),
+                    r.energy_rate.to_bits(),
+                    u64::from(r.neighbours),
+                ]
+            };
+            assert_eq!(bits(x), bits(y), "{what}: particle {k}");
+        }
+    }
+
+    #[test]
+    fn simd_pass_is_bit_identical_to_the_scalar_pass() {
+        // Reference: the scalar pair-once pass (itself tested against the full gather in
+        // pair_once.rs). Every rate and wall force must have the same bits, for each served
+        // diffusion model, with and without laminar and artificial viscosity.
+        for diffusion in [
+            DensityDiffusion::None,
+            DensityDiffusion::MolteniColagrossi { delta: 0.1 },
+            DensityDiffusion::Fourtakas { delta: 0.1 },
+        ] {
+            for (mu, alpha) in [(0.0, 0.05), (1e-3, 0.05), (1e-3, 0.0), (0.0, 0.0)] {
+                let what = format!("{diffusion:?} mu {mu} alpha {alpha}");
+                let (mut solver, mut fluid, mut walls) =
+                    scene(diffusion, mu, alpha, 1, DensityMethod::Continuity);
+                solver.evaluate(&mut fluid, &mut walls).unwrap();
+                let ctx = solver.context(&fluid, &walls);
+                let simd = FluidSimd::plan(&ctx);
+                assert_eq!(simd.is_some(), avx2_detected(), "{what}: served");
+                // Without AVX2 this still checks the candidate buffer + scalar loop.
+                let simd = simd.or_else(|| FluidSimd::for_settings(&ctx)).unwrap();
+                let scalar = evaluate_with(&ctx, &mut PairOnceScratch::default(), None);
+                let vector = evaluate_with(&ctx, &mut PairOnceScratch::default(), Some(&simd));
+                let amax = scalar
+                    .rates
+                    .iter()
+                    .map(|r| r.acceleration.length())
+                    .fold(0.0, f64::max);
+                assert!(amax > 1.0, "{what}: non-trivial rates {amax}");
+                same_rates(&scalar.rates, &vector.rates, &what);
+                assert_eq!(scalar.wall_forces, vector.wall_forces, "{what}");
+            }
+        }
+    }
+
+    #[test]
+    fn kernel_matches_the_scalar_loop_at_the_support_edge_and_both_ways() {
+        // Hand-made candidates of one particle: distances from 1e-6 h to just above 2h (the
+        // kernel's `q >= 2` cut on both sides of the edge, where rounding decides), random
+        // directions so that pairs approach (vr < 0, viscosity on) and recede, and group
+        // sizes that leave every tail length 0-3 to the scalar loop.
+        let (mut solver, mut fluid, mut walls) = scene(
+            DensityDiffusion::Fourtakas { delta: 0.1 },
+            1e-3,
+            0.05,
+            1,
+            DensityMethod::Continuity,
+        );
+        solver.evaluate(&mut fluid, &mut walls).unwrap();
+        let ctx = solver.context(&fluid, &walls);
+        let Some(simd) = FluidSimd::plan(&ctx).or_else(|| FluidSimd::for_settings(&ctx)) else {
+            panic!("Fourtakas, one phase, continuity must be served");
+        };
+        let h = ctx.kernel.h;
+        let n = ctx.packed.len();
+        let mut rnd = lcg(5);
+        let (mut approaching, mut receding, mut cut) = (0, 0, 0);
+        for count in [0usize, 1, 2, 3, 4, 5, 7, 8, 29, 64] {
+            let (k, i) = (3usize, ctx.grid.cell_order()[3] as usize);
+            let me = ctx.packed[k];
+            let mut cand = Candidates::default();
+            for c in 0..count {
+                let l = 4 + (c * 37) % (n - 4);
+                let j = ctx.grid.cell_order()[l] as usize;
+                let dir = DVec3::new(rnd(), rnd(), rnd()).normalize();
+                let r = match c % 4 {
+                    0 => 2.0 * h * (1.0 - (c % 9) as f64 * f64::EPSILON),
+                    1 => 2.0 * h * (1.0 + f64::EPSILON),
+                    2 => 1e-6 * h,
+                    _ => 2.0 * h * (rnd() + 0.5),
+                };
+                let d = dir * r;
+                let r2 = d.length_squared();
+                if (r2.sqrt() / h) >= 2.0 {
+                    cut += 1;
+                }
+                let vr = (me.velocity - ctx.packed[l].velocity).dot(d);
+                if vr < 0.0 {
+                    approaching += 1;
+                } else {
+                    receding += 1;
+                }
+                cand.push(l, j, d, r2);
+            }
+            let ci = &ctx.phases[0];
+            let run = |vector: bool| {
+                let mut out = Rates::default();
+                let mut acc = vec![FluidShare::default(); n];
+                let mut touched = Vec::new();
+                if vector {
+                    simd.fluid_pairs(&ctx, i, &me, ci, &cand, &mut out, &mut acc, &mut touched);
+                } else {
+                    scalar_pairs(&ctx, i, &me, ci, &cand, 0, &mut out, &mut acc, &mut touched);
+                }
+                let shares: Vec<Rates> = touched
+                    .iter()
+                    .map(|&l| {
+                        let a = acc[l as usize];
+                        Rates {
+                            acceleration: a.acceleration,
+                            density_rate: a.density_rate,
+                            energy_rate: a.energy_rate,
+                            neighbours: a.pairs,
+                        }
+                    })
+                    .collect();
+                (out, touched, shares)
+            };
+            let (o1, t1, s1) = run(false);
+            let (o2, t2, s2) = run(true);
+            same_rates(&[o1], &[o2], &format!("own side, {count} pairs"));
+            assert_eq!(t1, t2, "touched, {count} pairs");
+            same_rates(&s1, &s2, &format!("other sides, {count} pairs"));
+            assert_eq!(o1.neighbours as usize, count);
+        }
+        assert!(
+            approaching > 10 && receding > 10 && cut > 5,
+            "{approaching} {receding} {cut}"
+        );
+    }
+
+    #[test]
+    fn unsupported_settings_keep_the_scalar_path() {
+        let plan = |d, phases, m| {
+            let (mut solver, mut fluid, mut walls) = scene(d, 1e-3, 0.05, phases, m);
+            solver.evaluate(&mut fluid, &mut walls).unwrap();
+            FluidSimd::for_settings(&solver.context(&fluid, &walls)).is_some()
+        };
+        let fourtakas = DensityDiffusion::Fourtakas { delta: 0.1 };
+        assert!(plan(fourtakas, 1, DensityMethod::Continuity));
+        assert!(!plan(
+            DensityDiffusion::Antuono { delta: 0.1 },
+            1,
+            DensityMethod::Continuity
+        ));
+        assert!(!plan(fourtakas, 2, DensityMethod::Continuity));
+        assert!(!plan(fourtakas, 1, DensityMethod::Summation));
+    }
+}
