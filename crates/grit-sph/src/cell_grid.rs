@@ -259,10 +259,51 @@ impl CellGrid {
         first: usize,
         mut f: F,
     ) {
+        let r2max = radius * radius;
+        self.ranges::<TRIM, _>(q, radius, first, |qs, s, e| {
+            for k in s..e {
+                let d = qs - self.sorted_pos[k];
+                let r2 = d.length_squared();
+                if r2 < r2max {
+                    f(k, self.sorted[k] as usize, d, r2);
+                }
+            }
+        });
+    }
+
+    /// The cells of a query ([`CellGrid::for_each_slot_from`]'s, without trimming), in its
+    /// order, as `f(qs, s, e)`: the slots `s..e` (`s >= first`; empty ranges included) of one
+    /// cell, to be tested as `d = qs - sorted_positions()[k]`, `|d|^2 < radius^2` (`qs` is the
+    /// query point shifted by the cell's periodic image, m). For callers that test a cell's
+    /// slots in their own way (the AVX2 candidate scan of `fluid_pair_simd.rs`).
+    #[inline(always)]
+    pub(crate) fn for_each_range_from<F: FnMut(DVec3, usize, usize)>(
+        &self,
+        q: DVec3,
+        radius: f64,
+        first: usize,
+        f: F,
+    ) {
+        self.ranges::<false, F>(q, radius, first, f);
+    }
+
+    /// Positions in cell order (slot k holds particle `cell_order()[k]`), m.
+    pub(crate) fn sorted_positions(&self) -> &[DVec3] {
+        &self.sorted_pos
+    }
+
+    /// The cell walk behind [`CellGrid::visit`]: `f(qs, s, e)` per visited cell, in order.
+    #[inline(always)]
+    fn ranges<const TRIM: bool, F: FnMut(DVec3, usize, usize)>(
+        &self,
+        q: DVec3,
+        radius: f64,
+        first: usize,
+        mut f: F,
+    ) {
         if self.sorted.is_empty() {
             return;
         }
-        let r2max = radius * radius;
         let mut q = q;
         let mut ranges = [[0usize; 5]; 3];
         let mut shifts = [[0.0f64; 5]; 3];
@@ -335,13 +376,7 @@ impl CellGrid {
                         (self.start[c] as usize).max(first),
                         self.start[c + 1] as usize,
                     );
-                    for k in s..e {
-                        let d = qs - self.sorted_pos[k];
-                        let r2 = d.length_squared();
-                        if r2 < r2max {
-                            f(k, self.sorted[k] as usize, d, r2);
-                        }
-                    }
+                    f(qs, s, e);
                 }
             }
         }

@@ -21,6 +21,7 @@
 
 #![allow(unsafe_code)]
 
+use crate::cell_grid::CellGrid;
 use crate::fluid_rates::{PairContext, PairData, PhaseConst, Rates};
 use crate::pair_once::FluidShare;
 use crate::settings::{DensityDiffusion, DensityMethod};
@@ -42,9 +43,13 @@ const _: () = assert!(core::mem::offset_of!(PairData, sound) == 56);
 const LANES: usize = 4;
 
 /// The accepted fluid candidates of one particle k (slots l > k, in the grid's visit order),
-/// structure of arrays; kept between particles so its vectors keep their capacity.
+/// structure of arrays; kept between particles so its vectors keep their capacity. The
+/// vectors are storage (their length only grows, so the AVX2 scan can write four lanes past
+/// the end of the list); the list is their first `n` entries.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Candidates {
+    /// Number of candidates.
+    n: usize,
     /// Slot l of the neighbour in the fluid grid's cell order.
     slot: Vec<u32>,
     /// Particle index j of the neighbour.
@@ -58,30 +63,66 @@ pub(crate) struct Candidates {
 }
 
 impl Candidates {
-    /// Empties the list (capacity kept).
+    /// Empties the list (storage kept).
     pub(crate) fn clear(&mut self) {
-        self.slot.clear();
-        self.index.clear();
-        self.dx.clear();
-        self.dy.clear();
-        self.dz.clear();
-        self.r2.clear();
+        self.n = 0;
+    }
+
+    /// Makes room for `extra` more entries after the list.
+    #[inline]
+    fn reserve(&mut self, extra: usize) {
+        let need = self.n + extra;
+        if self.slot.len() < need {
+            let len = need.max(2 * self.slot.len()).max(64);
+            self.slot.resize(len, 0);
+            self.index.resize(len, 0);
+            self.dx.resize(len, 0.0);
+            self.dy.resize(len, 0.0);
+            self.dz.resize(len, 0.0);
+            self.r2.resize(len, 0.0);
+        }
     }
 
     /// Appends the pair with neighbour slot `l`, index `j`, `d = x_i - x_j` (m), `r2 = |d|^2` (m^2).
     #[inline]
     pub(crate) fn push(&mut self, l: usize, j: usize, d: DVec3, r2: f64) {
-        self.slot.push(l as u32);
-        self.index.push(j as u32);
-        self.dx.push(d.x);
-        self.dy.push(d.y);
-        self.dz.push(d.z);
-        self.r2.push(r2);
+        self.reserve(1);
+        let n = self.n;
+        self.slot[n] = l as u32;
+        self.index[n] = j as u32;
+        self.dx[n] = d.x;
+        self.dy[n] = d.y;
+        self.dz[n] = d.z;
+        self.r2[n] = r2;
+        self.n += 1;
     }
 
     /// Number of candidates.
     pub(crate) fn len(&self) -> usize {
-        self.slot.len()
+        self.n
+    }
+
+    /// Fills `index` from `order` (slot to particle) and drops, keeping the order, the
+    /// candidates that `blocked(j, d)` rejects.
+    fn finish(&mut self, order: &[u32], blocked: &mut impl FnMut(usize, DVec3) -> bool) {
+        let mut w = 0;
+        for c in 0..self.n {
+            let j = order[self.slot[c] as usize];
+            let d = DVec3::new(self.dx[c], self.dy[c], self.dz[c]);
+            if blocked(j as usize, d) {
+                continue;
+            }
+            if w != c {
+                self.slot[w] = self.slot[c];
+                self.dx[w] = d.x;
+                self.dy[w] = d.y;
+                self.dz[w] = d.z;
+                self.r2[w] = self.r2[c];
+            }
+            self.index[w] = j;
+            w += 1;
+        }
+        self.n = w;
     }
 }
 
@@ -201,6 +242,37 @@ impl FluidSimd {
         })
     }
 
+    /// Collects into `cand` (emptied first) the slots `first..` of `grid` within `radius` (m)
+    /// of `q` (m) with `r2 > 0` that `blocked(j, d)` does not reject, in the order of
+    /// [`CellGrid::for_each_slot_from`] with the same `d = q - x_j` and `r2` bits: the scalar
+    /// loop's candidate filter. With AVX2, cells whose slot ranges follow each other with the
+    /// same periodic shift are tested as one run, four slots at a time, the accepted lanes
+    /// packed without branches; `blocked` is then asked in order.
+    pub(crate) fn collect(
+        &self,
+        grid: &CellGrid,
+        q: DVec3,
+        radius: f64,
+        first: usize,
+        cand: &mut Candidates,
+        mut blocked: impl FnMut(usize, DVec3) -> bool,
+    ) {
+        cand.clear();
+        let r2max = radius * radius;
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is true only when `plan` found AVX and AVX2 on this CPU.
+            unsafe { avx2::collect(grid, q, radius, first, cand) };
+            cand.finish(grid.cell_order(), &mut blocked);
+            return;
+        }
+        let pos = grid.sorted_positions();
+        grid.for_each_range_from(q, radius, first, |qs, s, e| {
+            scalar_scan(pos, qs, s, e, r2max, cand);
+        });
+        cand.finish(grid.cell_order(), &mut blocked);
+    }
+
     /// Evaluates the candidates `cand` of fluid particle i (its data `me`, phase constants
     /// `ci`), adding its own side to `out` and the other sides to `acc[l]` (pushing `l` to
     /// `touched` on first touch), in pair order: exactly what the scalar loop of
@@ -227,6 +299,44 @@ impl FluidSimd {
         scalar_pairs(ctx, i, me, ci, cand, done, out, acc, touched);
     }
 }
+
+/// The scalar candidate test of `CellGrid::visit` and `ChunkOut::fill` on slots `s..e` of the
+/// cell-ordered positions `pos` (the particle index is filled in by `Candidates::finish`).
+#[inline]
+fn scalar_scan(pos: &[DVec3], qs: DVec3, s: usize, e: usize, r2max: f64, cand: &mut Candidates) {
+    for k in s..e {
+        let d = qs - pos[k];
+        let r2 = d.length_squared();
+        if r2 < r2max && r2 > 0.0 {
+            cand.push(k, 0, d, r2);
+        }
+    }
+}
+
+/// For each 4-bit lane mask: the ascending list of its set lanes (padded with lane 0), as lane
+/// numbers and as `permutevar8x32` indices (two 32-bit halves per f64 lane).
+const fn pack_tables() -> ([[u32; 4]; 16], [[i32; 8]; 16]) {
+    let mut lane = [[0u32; 4]; 16];
+    let mut perm = [[0i32; 8]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let (mut n, mut b) = (0usize, 0usize);
+        while b < 4 {
+            if m & (1 << b) != 0 {
+                lane[m][n] = b as u32;
+                perm[m][2 * n] = (2 * b) as i32;
+                perm[m][2 * n + 1] = (2 * b + 1) as i32;
+                n += 1;
+            }
+            b += 1;
+        }
+        m += 1;
+    }
+    (lane, perm)
+}
+
+/// [`pack_tables`], evaluated at compile time.
+const PACK: ([[u32; 4]; 16], [[i32; 8]; 16]) = pack_tables();
 
 /// The scalar loop of `ChunkOut::fill` over candidates `from..`: `fluid_pair::<true>` per pair,
 /// the other side added to `acc[l]`.
@@ -263,10 +373,12 @@ pub(crate) fn scalar_pairs(
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Candidates, Diffusion, FluidSimd, LANES};
+    use super::{Candidates, Diffusion, FluidSimd, LANES, PACK, scalar_scan};
+    use crate::cell_grid::CellGrid;
     use crate::fluid_rates::{PairContext, PairData, Rates};
     use crate::pair_once::FluidShare;
     use core::arch::x86_64::*;
+    use glam::DVec3;
 
     /// `mask ? t : f` per lane (mask lanes all ones or all zeros).
     #[inline]
@@ -329,6 +441,126 @@ mod avx2 {
             _mm256_permute2f128_pd::<0x31>(t0, t2),
             _mm256_permute2f128_pd::<0x31>(t1, t3),
         ]
+    }
+
+    /// The candidate walk of [`FluidSimd::collect`] (without `blocked`): the query's cells,
+    /// runs of consecutive slot ranges with the same shift merged, each run through [`run`].
+    ///
+    /// # Safety
+    /// The CPU must have AVX and AVX2.
+    #[target_feature(enable = "avx,avx2")]
+    pub(super) unsafe fn collect(
+        grid: &CellGrid,
+        q: DVec3,
+        radius: f64,
+        first: usize,
+        cand: &mut Candidates,
+    ) {
+        let r2max = radius * radius;
+        let pos = grid.sorted_positions();
+        let same = |a: DVec3, b: DVec3| {
+            a.x.to_bits() == b.x.to_bits()
+                && a.y.to_bits() == b.y.to_bits()
+                && a.z.to_bits() == b.z.to_bits()
+        };
+        let mut pending: Option<(DVec3, usize, usize)> = None;
+        grid.for_each_range_from(q, radius, first, |qs, s, e| {
+            if s >= e {
+                return;
+            }
+            match &mut pending {
+                Some((pq, _, pe)) if *pe == s && same(*pq, qs) => *pe = e,
+                _ => {
+                    if let Some((pq, ps, pe)) = pending.replace((qs, s, e)) {
+                        run(pos, pq, ps, pe, r2max, cand);
+                    }
+                }
+            }
+        });
+        if let Some((pq, ps, pe)) = pending {
+            run(pos, pq, ps, pe, r2max, cand);
+        }
+    }
+
+    /// [`scalar_scan`] four slots at a time: `d = qs - x_k`, `r2 = (dx dx + dy dy) + dz dz`,
+    /// kept where `r2 < r2max && r2 > 0`, in slot order; the kept lanes of a group are packed
+    /// to the front (table [`PACK`]) and all four stored at the end of the list, which then
+    /// grows by their number.
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn run(pos: &[DVec3], qs: DVec3, s: usize, e: usize, r2max: f64, cand: &mut Candidates) {
+        let (qx, qy, qz) = (
+            _mm256_set1_pd(qs.x),
+            _mm256_set1_pd(qs.y),
+            _mm256_set1_pd(qs.z),
+        );
+        let (r2m, zero) = (_mm256_set1_pd(r2max), _mm256_setzero_pd());
+        cand.reserve(e - s + LANES);
+        let mut n = cand.n;
+        let mut k = s;
+        while k < e {
+            if k + LANES > pos.len() {
+                cand.n = n;
+                scalar_scan(pos, qs, k, e, r2max, cand);
+                return;
+            }
+            let block = &pos[k..k + LANES];
+            let p = block.as_ptr() as *const f64;
+            // Twelve f64 x0 y0 z0 x1 y1 z1 x2 y2 z2 x3 y3 z3 (DVec3 is three f64, asserted at
+            // the top) as pairs: a = [x0 y0 x2 y2], b = [z0 x1 z2 x3], c = [y1 z1 y3 z3].
+            // SAFETY: `block` is a bounds-checked subslice of four DVec3, twelve f64 in a row;
+            // the six 16-byte loads read f64 offsets 0..=11 from its start.
+            let (a, b, c) = unsafe {
+                let pair = |o: usize| _mm_loadu_pd(p.add(o));
+                (
+                    _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(pair(0)), pair(6)),
+                    _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(pair(2)), pair(8)),
+                    _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(pair(4)), pair(10)),
+                )
+            };
+            let x = _mm256_shuffle_pd::<0b1010>(a, b);
+            let y = _mm256_shuffle_pd::<0b0101>(a, c);
+            let z = _mm256_shuffle_pd::<0b1010>(b, c);
+            let d = [
+                _mm256_sub_pd(qx, x),
+                _mm256_sub_pd(qy, y),
+                _mm256_sub_pd(qz, z),
+            ];
+            let r2 = dot(d, d);
+            let keep = _mm256_and_pd(
+                _mm256_cmp_pd::<_CMP_LT_OQ>(r2, r2m),
+                _mm256_cmp_pd::<_CMP_GT_OQ>(r2, zero),
+            );
+            let mut m = _mm256_movemask_pd(keep) as usize;
+            if e - k < LANES {
+                m &= (1 << (e - k)) - 1;
+            }
+            // SAFETY: `PACK.1[m]` is eight i32 (m < 16), read unaligned.
+            let perm = unsafe { _mm256_loadu_si256(PACK.1[m].as_ptr() as *const __m256i) };
+            let packed =
+                |v: __m256d| _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), perm));
+            store4(&mut cand.dx, n, packed(d[0]));
+            store4(&mut cand.dy, n, packed(d[1]));
+            store4(&mut cand.dz, n, packed(d[2]));
+            store4(&mut cand.r2, n, packed(r2));
+            let lane = &PACK.0[m];
+            let slot = &mut cand.slot[n..n + LANES];
+            for t in 0..LANES {
+                slot[t] = k as u32 + lane[t];
+            }
+            n += m.count_ones() as usize;
+            k += LANES;
+        }
+        cand.n = n;
+    }
+
+    /// Stores four lanes at `v[o..o + 4]` (a bounds-checked subslice).
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn store4(v: &mut [f64], o: usize, x: __m256d) {
+        let s = &mut v[o..o + LANES];
+        // SAFETY: `s` is a bounds-checked subslice of four f64 (unaligned store).
+        unsafe { _mm256_storeu_pd(s.as_mut_ptr(), x) }
     }
 
     /// Groups of four candidates through the vector kernel; returns how many candidates were
@@ -795,6 +1027,70 @@ mod tests {
             approaching > 10 && receding > 10 && cut > 5,
             "{approaching} {receding} {cut}"
         );
+    }
+
+    #[test]
+    fn candidate_scan_matches_the_grid_query_with_periodic_images() {
+        // The collector against `CellGrid::for_each_slot_from` plus the scalar filter (r2 > 0,
+        // not blocked), for every slot's half-stencil query: same slots, indices and bits of d
+        // and r2, same order; periodic and bounded axes, doubled points (r2 = 0) and a
+        // `blocked` that rejects every seventh particle.
+        let (mut solver, mut fluid, mut walls) = scene(
+            DensityDiffusion::None,
+            0.0,
+            0.05,
+            1,
+            DensityMethod::Continuity,
+        );
+        solver.evaluate(&mut fluid, &mut walls).unwrap();
+        let ctx = solver.context(&fluid, &walls);
+        let simd = FluidSimd::plan(&ctx)
+            .or_else(|| FluidSimd::for_settings(&ctx))
+            .unwrap();
+        let mut rnd = lcg(77);
+        let (min, max) = (DVec3::ZERO, DVec3::new(1.0, 0.7, 0.5));
+        let mut pts: Vec<DVec3> = (0..700)
+            .map(|_| (DVec3::new(rnd(), rnd(), rnd()) + 0.5) * max)
+            .collect();
+        pts.extend_from_within(..20);
+        let radius = 0.12;
+        let blocked = |j: usize, _d: DVec3| j.is_multiple_of(7);
+        let mut total = 0;
+        for periodic in [
+            [true, false, false],
+            [false; 3],
+            [true; 3],
+            [false, true, true],
+        ] {
+            let mut grid = crate::cell_grid::CellGrid::default();
+            grid.rebuild(min, max, radius, periodic, &pts);
+            let mut cand = Candidates::default();
+            for k in 0..pts.len() {
+                let q = pts[grid.cell_order()[k] as usize];
+                let mut want = Candidates::default();
+                grid.for_each_slot_from(q, radius, k + 1, |l, j, d, r2| {
+                    if r2 > 0.0 && !blocked(j, d) {
+                        want.push(l, j, d, r2);
+                    }
+                });
+                simd.collect(&grid, q, radius, k + 1, &mut cand, blocked);
+                let (nw, nc) = (want.len(), cand.len());
+                assert_eq!(nw, nc, "{periodic:?} slot {k}");
+                let bits = |v: &[f64]| v[..nw].iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(want.slot[..nw], cand.slot[..nw], "{periodic:?} slot {k}");
+                assert_eq!(want.index[..nw], cand.index[..nw], "{periodic:?} slot {k}");
+                for (a, b) in [
+                    (&want.dx, &cand.dx),
+                    (&want.dy, &cand.dy),
+                    (&want.dz, &cand.dz),
+                    (&want.r2, &cand.r2),
+                ] {
+                    assert_eq!(bits(a), bits(b), "{periodic:?} slot {k}");
+                }
+                total += cand.len();
+            }
+        }
+        assert!(total > 10_000, "candidates {total}");
     }
 
     #[test]

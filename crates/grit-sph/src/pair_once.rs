@@ -108,11 +108,8 @@ impl ChunkOut {
             let ci = &ctx.phases[ctx.phase[i] as usize];
             if let Some(simd) = simd {
                 let cand = &mut self.candidates;
-                cand.clear();
-                grid.for_each_slot_from(xi, support, k + 1, |l, j, d, r2| {
-                    if r2 > 0.0 && !ctx.occlusion.blocks_fluid(i, j, d) {
-                        cand.push(l, j, d, r2);
-                    }
+                simd.collect(grid, xi, support, k + 1, cand, |j, d| {
+                    ctx.occlusion.blocks_fluid(i, j, d)
                 });
                 simd.fluid_pairs(ctx, i, &me, ci, cand, &mut out, acc, touched);
             } else {
