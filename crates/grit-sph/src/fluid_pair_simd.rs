@@ -38,6 +38,9 @@ const _: () = assert!(core::mem::offset_of!(PairData, inv_density) == 32);
 const _: () = assert!(core::mem::offset_of!(PairData, density) == 40);
 const _: () = assert!(core::mem::offset_of!(PairData, mass) == 48);
 const _: () = assert!(core::mem::offset_of!(PairData, sound) == 56);
+// ... and adds a lane's [ax, ay, az, density rate] to a `FluidShare`'s first 32 bytes.
+const _: () = assert!(core::mem::offset_of!(FluidShare, acceleration) == 0);
+const _: () = assert!(core::mem::offset_of!(FluidShare, density_rate) == 24);
 
 /// Pairs per group.
 const LANES: usize = 4;
@@ -632,6 +635,13 @@ mod avx2 {
         let half_m_i = splat(0.5 * me.mass);
         let mi_mu = splat(me.mass * s.mu_sum);
         let v_i = splat(me.mass * me.inv_density);
+        // The own side's acceleration and density rate as (x, y, z, density).
+        let mut own = _mm256_setr_pd(
+            out.acceleration.x,
+            out.acceleration.y,
+            out.acceleration.z,
+            out.density_rate,
+        );
         for q in 0..groups {
             let o = q * LANES;
             let ls = [
@@ -762,39 +772,42 @@ mod avx2 {
                 );
                 oth_dr = _mm256_add_pd(oth_dr, oth_diff);
             }
-            // Lane by lane in pair order: the scalar loop's additions.
-            let (own_dr, own_e, own_diff) = (lanes(own_dr), lanes(own_e), lanes(own_diff));
-            let own_p = [lanes(own_p[0]), lanes(own_p[1]), lanes(own_p[2])];
-            let own_lam = [lanes(own_lam[0]), lanes(own_lam[1]), lanes(own_lam[2])];
-            let oth_a = [lanes(oth_a[0]), lanes(oth_a[1]), lanes(oth_a[2])];
-            let (oth_dr, oth_e) = (lanes(oth_dr), lanes(oth_e));
+            // Lane by lane in pair order: the scalar loop's additions, each lane's terms
+            // transposed into one vector per lane over (x, y, z, density): `a - b` is `a + (-b)`
+            // in IEEE arithmetic, and adding -0.0 leaves every value (also -0.0) as it is, so
+            // a term the scalar code does not add is -0.0 here.
+            let own1 = transpose([neg(own_p[0]), neg(own_p[1]), neg(own_p[2]), own_dr]);
+            let own2 = transpose([
+                if MU { own_lam[0] } else { sign },
+                if MU { own_lam[1] } else { sign },
+                if MU { own_lam[2] } else { sign },
+                if DIFF != 0 { own_diff } else { sign },
+            ]);
+            let oth = transpose([oth_a[0], oth_a[1], oth_a[2], oth_dr]);
+            let (own_e, oth_e) = (lanes(own_e), lanes(oth_e));
             for k in 0..LANES {
-                out.density_rate += own_dr[k];
-                out.acceleration.x -= own_p[0][k];
-                out.acceleration.y -= own_p[1][k];
-                out.acceleration.z -= own_p[2][k];
+                own = _mm256_add_pd(own, own1[k]);
+                if MU || DIFF != 0 {
+                    own = _mm256_add_pd(own, own2[k]);
+                }
                 out.energy_rate += own_e[k];
-                if MU {
-                    out.acceleration.x += own_lam[0][k];
-                    out.acceleration.y += own_lam[1][k];
-                    out.acceleration.z += own_lam[2][k];
-                }
-                if DIFF != 0 {
-                    out.density_rate += own_diff[k];
-                }
-                out.neighbours += 1;
                 let a = &mut acc[ls[k]];
                 if a.pairs == 0 {
                     touched.push(ls[k] as u32);
                 }
-                a.acceleration.x += oth_a[0][k];
-                a.acceleration.y += oth_a[1][k];
-                a.acceleration.z += oth_a[2][k];
-                a.density_rate += oth_dr[k];
+                let p = &mut a.acceleration as *mut glam::DVec3 as *mut f64;
+                // SAFETY: `FluidShare` is `repr(C)` with its acceleration (three f64) and
+                // density rate in its first 32 bytes (asserted at the top of the file), and `p`
+                // comes from a live `&mut` to it: the unaligned load and store stay inside.
+                unsafe { _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), oth[k])) };
                 a.energy_rate += oth_e[k];
                 a.pairs += 1;
             }
         }
+        let own = lanes(own);
+        out.acceleration = glam::DVec3::new(own[0], own[1], own[2]);
+        out.density_rate = own[3];
+        out.neighbours += (groups * LANES) as u32;
         groups * LANES
     }
 }

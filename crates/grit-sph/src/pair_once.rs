@@ -24,8 +24,10 @@ use rayon::prelude::*;
 pub(crate) const CHUNK: usize = 256;
 
 /// The sum of the l sides of a chunk's fluid pairs (k, l) for one particle l: the pairs'
-/// terms added in the chunk's pair order.
+/// terms added in the chunk's pair order. `repr(C)`: the AVX2 kernel (`fluid_pair_simd.rs`)
+/// adds acceleration and density rate as one 32-byte vector.
 #[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
 pub(crate) struct FluidShare {
     /// Acceleration, m/s^2.
     pub acceleration: DVec3,
