@@ -43,6 +43,7 @@ const _: () = assert!(core::mem::offset_of!(FluidShare, acceleration) == 0);
 const _: () = assert!(core::mem::offset_of!(FluidShare, density_rate) == 24);
 
 /// Pairs per group.
+#[cfg(target_arch = "x86_64")]
 const LANES: usize = 4;
 
 /// The accepted fluid candidates of one particle k (slots l > k, in the grid's visit order),
@@ -142,6 +143,7 @@ enum Diffusion {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct FluidSimd {
     /// Set only by [`FluidSimd::plan`] after the run-time check: the CPU has AVX and AVX2.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     avx2: bool,
     diffusion: Diffusion,
     /// Laminar (Morris) term present: mu_i + mu_j > 0.
@@ -318,6 +320,7 @@ fn scalar_scan(pos: &[DVec3], qs: DVec3, s: usize, e: usize, r2max: f64, cand: &
 
 /// For each 4-bit lane mask: the ascending list of its set lanes (padded with lane 0), as lane
 /// numbers and as `permutevar8x32` indices (two 32-bit halves per f64 lane).
+#[cfg(target_arch = "x86_64")]
 const fn pack_tables() -> ([[u32; 4]; 16], [[i32; 8]; 16]) {
     let mut lane = [[0u32; 4]; 16];
     let mut perm = [[0i32; 8]; 16];
@@ -339,6 +342,7 @@ const fn pack_tables() -> ([[u32; 4]; 16], [[i32; 8]; 16]) {
 }
 
 /// [`pack_tables`], evaluated at compile time.
+#[cfg(target_arch = "x86_64")]
 const PACK: ([[u32; 4]; 16], [[i32; 8]; 16]) = pack_tables();
 
 /// The scalar loop of `ChunkOut::fill` over candidates `from..`: `fluid_pair::<true>` per pair,
