@@ -4,20 +4,28 @@
 //! that report AVX2 at run time ([`FluidSimd::plan`], decided once per pass); every other
 //! setting, and every other CPU, keeps the scalar `PairContext::fluid_pair` loop.
 //!
-//! Bit-identical to the scalar loop: the particle's accepted candidates (the same filter in
-//! the same order: `r2 > 0` and not occluded) are collected first ([`Candidates`]); each lane
-//! then performs the IEEE operations of `fluid_pair::<true>` on one pair in the same order
-//! (no fused multiply-add is formed; the kernel's `q >= 2` and the viscosity's `vr < 0` become
-//! blends of values both arms compute), and the pairs' terms are added to the particle's own
-//! rates and to the other particle's accumulator lane by lane in pair order, exactly the
-//! scalar additions. The fewer than four pairs left over go through the scalar `fluid_pair`.
-//! Tested bit for bit against the scalar loop and the scalar pass (module tests).
+//! Bit-identical to the scalar loop, in two stages per particle:
+//! 1. [`FluidSimd::collect`]: the accepted candidates (the same filter in the same order:
+//!    `r2 < (2h)^2`, `r2 > 0`, not occluded; the same bits of `d` and `r2`) into [`Candidates`],
+//!    the distance tests four slots at a time over runs of consecutive cells, the kept lanes
+//!    packed without branches.
+//! 2. [`FluidSimd::fluid_pairs`]: each lane performs the IEEE operations of
+//!    `fluid_pair::<true>` on one pair in the same order (no fused multiply-add is formed; the
+//!    kernel's `q >= 2` and the viscosity's `vr < 0` become blends of values both arms
+//!    compute), and the pairs' terms are added to the particle's own rates and to the other
+//!    particle's accumulator lane by lane in pair order, exactly the scalar additions (as
+//!    (x, y, z, density) vectors: `a - b` is `a + (-b)`, an absent term is `-0.0`). The fewer
+//!    than four pairs left over go through the scalar `fluid_pair`.
+//!
+//! Tested bit for bit against the grid query, the scalar loop and the scalar pass (module
+//! tests); `bench_sph`'s final-state hash is unchanged.
 //!
 //! The neighbours' 64-byte [`PairData`] records are read as two unaligned 256-bit loads each
 //! and transposed in registers (no gathers: every record is one contiguous `repr(C)` struct).
-//! The loads take raw pointers, which is why this file allows `unsafe`: each record pointer
-//! comes from a bounds-checked `&ctx.packed[l]` reference (64 bytes, asserted below), and each
-//! candidate load from a bounds-checked 4-element subslice; each block says so.
+//! Loads and stores take raw pointers, which is why this file allows `unsafe`: every pointer
+//! comes from a bounds-checked reference or subslice (`&ctx.packed[l]`, `&mut acc[l]`,
+//! `&pos[k..k + 4]`, `&v[o..o + 4]`), the layouts they rely on are asserted below, and each
+//! block says so.
 
 #![allow(unsafe_code)]
 
