@@ -134,6 +134,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut contacts = 0;
             let mut rebuild_secs = 0.0;
             let (mut events, mut wall_contacts, mut substepped) = (0usize, 0usize, 0usize);
+            let (mut candidates, mut touching) = (0usize, 0usize);
             for _ in 0..steps {
                 let t0 = Instant::now();
                 let rep = solver.step(&mut grains, &walls, &[], t, dt)?;
@@ -146,6 +147,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 events += rep.events.len();
                 wall_contacts += rep.wall_contacts;
                 substepped += rep.substepped_grains;
+                candidates += rep.candidate_pairs;
+                touching += rep.grain_contacts;
             }
             let secs = start.elapsed().as_secs_f64();
             let cpu = cpu_seconds() - cpu0;
@@ -157,6 +160,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 per(wall_contacts),
                 per(events),
                 per(substepped)
+            );
+            println!(
+                "  per step: {:.0} candidate pairs, {:.0} touching ({:.1} % of the candidates)",
+                per(candidates),
+                per(touching),
+                100.0 * touching as f64 / candidates.max(1) as f64
             );
             println!(
                 "  {placed} grains: wall {secs:.2} s, process CPU {cpu:.2} s ({:.3} M grain-steps per CPU-second)",

@@ -172,17 +172,30 @@ impl DemSolver {
             // Apart where dist2 >= sum^2 (NaN counts as touching, as in the one-pair loop).
             let apart = lanes(_mm256_cmp_pd::<_CMP_GE_OQ>(dist2, _mm256_mul_pd(sum, sum)));
             let touching = apart.iter().any(|a| a.to_bits() == 0);
+            let dist = _mm256_sqrt_pd(dist2);
+            let dvx = _mm256_sub_pd(vi[0], vj[0]);
+            let dvy = _mm256_sub_pd(vi[1], vj[1]);
+            let dvz = _mm256_sub_pd(vi[2], vj[2]);
+            // Pairs apart that cannot touch within the step: `eval_apart`'s two early exits
+            // (receding, or the gap wider than the approach over dt), operation for operation
+            // (a NaN takes neither exit, as there); those lanes need no scalar evaluation.
+            let free = {
+                let dvd = dot([dvx, dvy, dvz], [dx, dy, dz]);
+                let receding = _mm256_cmp_pd::<_CMP_GE_OQ>(dvd, zero);
+                let v_app = _mm256_div_pd(neg(dvd), dist);
+                let wide = _mm256_cmp_pd::<_CMP_GT_OQ>(
+                    _mm256_sub_pd(dist, sum),
+                    _mm256_mul_pd(v_app, vdt),
+                );
+                lanes(_mm256_or_pd(receding, wide))
+            };
             let mut out = None;
             if touching {
-                let dist = _mm256_sqrt_pd(dist2);
                 let inv = _mm256_div_pd(one, dist);
                 let posd = _mm256_cmp_pd::<_CMP_GT_OQ>(dist, zero);
                 let nx = sel(posd, _mm256_mul_pd(dx, inv), zero);
                 let ny = sel(posd, _mm256_mul_pd(dy, inv), zero);
                 let nz = sel(posd, _mm256_mul_pd(dz, inv), one);
-                let dvx = _mm256_sub_pd(vi[0], vj[0]);
-                let dvy = _mm256_sub_pd(vi[1], vj[1]);
-                let dvz = _mm256_sub_pd(vi[2], vj[2]);
                 let (mut rx, mut ry, mut rz) = (dvx, dvy, dvz);
                 if ROT {
                     // SAFETY: as above; `omega` has length >= n (checked above).
@@ -366,6 +379,12 @@ impl DemSolver {
                         };
                         let local_was = was_[k] && local_[k];
                         self.reduce_touching(&mut acc, q, tr, local_was, (lo + k) as u32, dt, x10);
+                    }
+                    // `eval_apart` would return `PairOutcome::FREE`, which leaves every
+                    // reduction as it is (no limit, an infinite Rayleigh time, no impact).
+                    _ if free[l].to_bits() != 0 => {
+                        ac[k] = false;
+                        fc[k] = PairForce::default();
                     }
                     _ => {
                         ac[k] = false;

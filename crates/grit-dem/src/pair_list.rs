@@ -259,7 +259,7 @@ struct ScanChunk<'a> {
 
 impl ScanChunk<'_> {
     /// (all values valid, largest radius [m], some grain outran its reach `reach` [m] for a
-    /// step of `dt` [s] when built at `built_at`), as `PairList::scan`: two straight loops
+    /// step of `dt` [s] when built at `built_at`), as `PairList::scan`: one straight loop
     /// over zipped slices, no bounds checks (the square root only for grains near their reach).
     #[inline(always)]
     fn scan(
@@ -270,6 +270,15 @@ impl ScanChunk<'_> {
         dt: f64,
     ) -> (bool, f64, bool) {
         let (mut ok, mut r_max, mut out) = (true, 0.0f64, false);
+        // r > 0 and m > 0 here, and a NaN or infinite component, radius or mass makes the sum
+        // non-finite (finite values that overflow it only send the caller to the detailed
+        // check, which passes).
+        let check =
+            |ok: &mut bool, r_max: &mut f64, r: f64, m: f64, x: DVec3, v: DVec3, mat: u16| {
+                let sum = x.x + x.y + x.z + (v.x + v.y + v.z) + (r + m);
+                *ok &= (r > 0.0) & (m > 0.0) & sum.is_finite() & ((mat as usize) < materials);
+                *r_max = r_max.max(r);
+            };
         let vals = self
             .radius
             .iter()
@@ -277,24 +286,24 @@ impl ScanChunk<'_> {
             .zip(self.position)
             .zip(self.velocity)
             .zip(self.material);
-        for ((((&r, &m), &x), &v), &mat) in vals {
-            // r > 0 and m > 0 here, and a NaN or infinite component, radius or mass makes
-            // the sum non-finite (finite values that overflow it only send the caller to the
-            // detailed check, which passes).
-            let sum = x.x + x.y + x.z + (v.x + v.y + v.z) + (r + m);
-            ok &= (r > 0.0) & (m > 0.0) & sum.is_finite() & ((mat as usize) < materials);
-            r_max = r_max.max(r);
-        }
-        if let Some(b) = built_at {
-            let near = self.position.iter().zip(self.velocity).zip(b).zip(reach);
-            for (((&x, &v), &b), e) in near {
-                let d2 = (x - b).length_squared();
-                let s2 = v.length_squared() * dt * dt;
-                // |x - x_build| + |v| dt > e; (a + b)^2 <= 2 (a^2 + b^2) settles most grains
-                // without a square root.
-                if 2.0 * (d2 + s2) > e * e {
-                    let s = s2.sqrt();
-                    out |= e <= s || d2 > (e - s) * (e - s);
+        match built_at {
+            // One loop reading each grain's position and velocity once.
+            Some(b) => {
+                for (((((&r, &m), &x), &v), &mat), (&b, e)) in vals.zip(b.iter().zip(reach)) {
+                    check(&mut ok, &mut r_max, r, m, x, v, mat);
+                    let d2 = (x - b).length_squared();
+                    let s2 = v.length_squared() * dt * dt;
+                    // |x - x_build| + |v| dt > e; (a + b)^2 <= 2 (a^2 + b^2) settles most
+                    // grains without a square root.
+                    if 2.0 * (d2 + s2) > e * e {
+                        let s = s2.sqrt();
+                        out |= e <= s || d2 > (e - s) * (e - s);
+                    }
+                }
+            }
+            None => {
+                for ((((&r, &m), &x), &v), &mat) in vals {
+                    check(&mut ok, &mut r_max, r, m, x, v, mat);
                 }
             }
         }

@@ -859,6 +859,16 @@ impl DemSolver {
                         ..Default::default()
                     };
                     let mut hits = Vec::new();
+                    // Touch the first wall contact of every grain of the chunk that has one:
+                    // their heap blocks are scattered, and loads issued back to back overlap
+                    // their cache misses, so the grain loop below finds them cached. Nothing
+                    // depends on the value.
+                    for s in wsc.iter() {
+                        if let Some(c) = s.first() {
+                            // The whole record (it spans three cache lines).
+                            std::hint::black_box(*c);
+                        }
+                    }
                     // This chunk's grain values and CSR offsets as slices zipped with the
                     // outputs (no bounds check per grain).
                     let lo = c * GRAIN_CHUNK;
@@ -1375,6 +1385,15 @@ impl DemSolver {
                     WallRef::Mesh { body, .. } => body.point_velocity(x).length(),
                 };
                 let reach = r + (speed + wall_speed) * remaining * 1.000_001 + 1e-12 * r;
+                // A plain plane out of reach is passed over on its distance alone (the test of
+                // `nearest_unit`, operation for operation), before any hit is built.
+                if let WallRef::Plane(pw) = wall
+                    && pw.thickness.is_none()
+                    && (x - pw.point).dot(pw.normal).partial_cmp(&reach)
+                        != Some(std::cmp::Ordering::Less)
+                {
+                    continue;
+                }
                 let Some(hit) = wall.nearest_unit(x, reach) else {
                     continue;
                 };

@@ -162,8 +162,11 @@ impl WallRef<'_> {
     }
 
     /// `nearest` for a wall whose plane normal is already unit length.
+    #[inline(always)]
     pub(crate) fn nearest_unit(&self, centre: DVec3, cutoff: f64) -> Option<WallHit> {
         match self {
+            // The plane arm is a few operations, inlined into the grain pass; the mesh arm is a
+            // call (its query dwarfs one).
             WallRef::Plane(w) => {
                 let n = w.normal;
                 let s = (centre - w.point).dot(n);
@@ -186,25 +189,29 @@ impl WallRef<'_> {
                     velocity: w.velocity,
                 })
             }
-            WallRef::Mesh { body, .. } => {
-                let pb = body.to_body(centre);
-                let hit = body.mesh.closest_within(pb, cutoff)?;
-                let behind = !hit.front_side && body.mesh.is_closed_outward();
-                let (normal, distance) = if behind {
-                    (-hit.normal, -hit.distance)
-                } else {
-                    (hit.normal, hit.distance)
-                };
-                let point = body.to_world(hit.point);
-                Some(WallHit {
-                    point,
-                    normal: body.vector_to_world(normal),
-                    distance,
-                    triangle: Some(hit.triangle),
-                    velocity: body.point_velocity(point),
-                })
-            }
+            WallRef::Mesh { body, .. } => Self::nearest_on_mesh(body, centre, cutoff),
         }
+    }
+
+    /// The mesh arm of `nearest_unit`.
+    #[inline(never)]
+    fn nearest_on_mesh(body: &Body, centre: DVec3, cutoff: f64) -> Option<WallHit> {
+        let pb = body.to_body(centre);
+        let hit = body.mesh.closest_within(pb, cutoff)?;
+        let behind = !hit.front_side && body.mesh.is_closed_outward();
+        let (normal, distance) = if behind {
+            (-hit.normal, -hit.distance)
+        } else {
+            (hit.normal, hit.distance)
+        };
+        let point = body.to_world(hit.point);
+        Some(WallHit {
+            point,
+            normal: body.vector_to_world(normal),
+            distance,
+            triangle: Some(hit.triangle),
+            velocity: body.point_velocity(point),
+        })
     }
 }
 
