@@ -260,7 +260,7 @@ impl CellGrid {
         mut f: F,
     ) {
         let r2max = radius * radius;
-        self.ranges::<TRIM, _>(q, radius, first, |qs, s, e| {
+        self.ranges::<TRIM, false, _>(q, radius, first, |qs, s, e| {
             for k in s..e {
                 let d = qs - self.sorted_pos[k];
                 let r2 = d.length_squared();
@@ -271,11 +271,13 @@ impl CellGrid {
         });
     }
 
-    /// The cells of a query ([`CellGrid::for_each_slot_from`]'s, without trimming), in its
-    /// order, as `f(qs, s, e)`: the slots `s..e` (`s >= first`; empty ranges included) of one
-    /// cell, to be tested as `d = qs - sorted_positions()[k]`, `|d|^2 < radius^2` (`qs` is the
-    /// query point shifted by the cell's periodic image, m). For callers that test a cell's
-    /// slots in their own way (the AVX2 candidate scan of `fluid_pair_simd.rs`).
+    /// The slots a query ([`CellGrid::for_each_slot_from`]'s, without trimming) tests, in its
+    /// order, as `f(qs, s, e)`: slots `s..e` (`s >= first`; empty ranges included), to be
+    /// tested as `d = qs - sorted_positions()[k]`, `|d|^2 < radius^2` (`qs` is the query point
+    /// shifted by the cells' periodic image, m, with the bits the query's own shift gives). A
+    /// range is one cell, or a whole row of the block when its cells follow each other in slot
+    /// order with one shift (always on a non-periodic x axis). For callers that test the slots
+    /// in their own way (the AVX2 candidate scan of `fluid_pair_simd.rs`).
     #[inline(always)]
     pub(crate) fn for_each_range_from<F: FnMut(DVec3, usize, usize)>(
         &self,
@@ -284,7 +286,7 @@ impl CellGrid {
         first: usize,
         f: F,
     ) {
-        self.ranges::<false, F>(q, radius, first, f);
+        self.ranges::<false, true, F>(q, radius, first, f);
     }
 
     /// Positions in cell order (slot k holds particle `cell_order()[k]`), m.
@@ -292,9 +294,10 @@ impl CellGrid {
         &self.sorted_pos
     }
 
-    /// The cell walk behind [`CellGrid::visit`]: `f(qs, s, e)` per visited cell, in order.
+    /// The cell walk behind [`CellGrid::visit`]: `f(qs, s, e)` per visited cell, in order;
+    /// with `ROWS`, per row where the row's cells are consecutive with one x shift.
     #[inline(always)]
-    fn ranges<const TRIM: bool, F: FnMut(DVec3, usize, usize)>(
+    fn ranges<const TRIM: bool, const ROWS: bool, F: FnMut(DVec3, usize, usize)>(
         &self,
         q: DVec3,
         radius: f64,
@@ -366,9 +369,26 @@ impl CellGrid {
         if !self.near[(centre[2] * self.dims[1] + centre[1]) * self.dims[0] + centre[0]] {
             return;
         }
+        // Whether each row's cells are consecutive (so their slots too) under one x shift.
+        let xrun = ROWS
+            && counts[0] > 0
+            && (1..counts[0]).all(|ix| {
+                ranges[0][ix] == ranges[0][ix - 1] + 1
+                    && shifts[0][ix].to_bits() == shifts[0][0].to_bits()
+            });
         for iz in 0..counts[2] {
             for iy in 0..counts[1] {
                 let row = (ranges[2][iz] * self.dims[1] + ranges[1][iy]) * self.dims[0];
+                if xrun {
+                    let (c0, c1) = (row + ranges[0][0], row + ranges[0][counts[0] - 1]);
+                    let qs = q + DVec3::new(shifts[0][0], shifts[1][iy], shifts[2][iz]);
+                    f(
+                        qs,
+                        (self.start[c0] as usize).max(first),
+                        self.start[c1 + 1] as usize,
+                    );
+                    continue;
+                }
                 for ix in 0..counts[0] {
                     let c = row + ranges[0][ix];
                     let qs = q + DVec3::new(shifts[0][ix], shifts[1][iy], shifts[2][iz]);
