@@ -170,28 +170,29 @@ impl DemSolver {
             let sum = _mm256_add_pd(ri, rj);
             let dist2 = dot([dx, dy, dz], [dx, dy, dz]);
             // Apart where dist2 >= sum^2 (NaN counts as touching, as in the one-pair loop).
-            let apart = lanes(_mm256_cmp_pd::<_CMP_GE_OQ>(dist2, _mm256_mul_pd(sum, sum)));
+            let apart_mask = _mm256_cmp_pd::<_CMP_GE_OQ>(dist2, _mm256_mul_pd(sum, sum));
+            let apart = lanes(apart_mask);
             let touching = apart.iter().any(|a| a.to_bits() == 0);
             let dist = _mm256_sqrt_pd(dist2);
             let dvx = _mm256_sub_pd(vi[0], vj[0]);
             let dvy = _mm256_sub_pd(vi[1], vj[1]);
             let dvz = _mm256_sub_pd(vi[2], vj[2]);
+            let dvd = dot([dvx, dvy, dvz], [dx, dy, dz]);
+            // One division by the distance serves both kinds of lane: 1 / dist for a touching
+            // pair's normal, -(dv . d) / dist (the approach speed) for a pair apart.
+            let quot = _mm256_div_pd(sel(apart_mask, neg(dvd), one), dist);
             // Pairs apart that cannot touch within the step: `eval_apart`'s two early exits
             // (receding, or the gap wider than the approach over dt), operation for operation
             // (a NaN takes neither exit, as there); those lanes need no scalar evaluation.
             let free = {
-                let dvd = dot([dvx, dvy, dvz], [dx, dy, dz]);
                 let receding = _mm256_cmp_pd::<_CMP_GE_OQ>(dvd, zero);
-                let v_app = _mm256_div_pd(neg(dvd), dist);
-                let wide = _mm256_cmp_pd::<_CMP_GT_OQ>(
-                    _mm256_sub_pd(dist, sum),
-                    _mm256_mul_pd(v_app, vdt),
-                );
+                let wide =
+                    _mm256_cmp_pd::<_CMP_GT_OQ>(_mm256_sub_pd(dist, sum), _mm256_mul_pd(quot, vdt));
                 lanes(_mm256_or_pd(receding, wide))
             };
             let mut out = None;
             if touching {
-                let inv = _mm256_div_pd(one, dist);
+                let inv = quot;
                 let posd = _mm256_cmp_pd::<_CMP_GT_OQ>(dist, zero);
                 let nx = sel(posd, _mm256_mul_pd(dx, inv), zero);
                 let ny = sel(posd, _mm256_mul_pd(dy, inv), zero);

@@ -116,8 +116,10 @@ pub struct DemSolver {
     wall_ids: Vec<u64>,
     wall_layout: Option<u64>,
     omega_scratch: Vec<DVec3>,
-    /// Wall contact events of the last step (a capacity hint for the next).
-    events_hint: usize,
+    /// Wall contact events of the last step per grain chunk (capacity hints for the next: a
+    /// chunk of grains on a wall has far more than the average, and a list grown by doubling
+    /// copies itself each time).
+    events_hint: Vec<u32>,
     steps: u64,
 }
 
@@ -454,7 +456,7 @@ impl DemSolver {
             wall_ids: Vec::new(),
             wall_layout: None,
             omega_scratch: Vec::new(),
-            events_hint: 0,
+            events_hint: Vec::new(),
             steps: 0,
         })
     }
@@ -818,10 +820,9 @@ impl DemSolver {
         let wall_ctx = WallCtx::new(&unit_walls);
         let mut omega_scratch = std::mem::take(&mut self.omega_scratch);
         let rotation = self.config.rotation;
-        // Events of the last step plus an eighth: each chunk's list starts with room for its
-        // share (a capacity only; no result depends on it).
-        let events_hint = self.events_hint + self.events_hint / 8;
-        let acc = {
+        // Each chunk's event list starts with room for its last step's events plus an eighth
+        // (a capacity only; no result depends on it).
+        let (chunk_events, acc) = {
             let this = &*self;
             let pf = &pair_force;
             let pr = &pair_roll;
@@ -854,7 +855,10 @@ impl DemSolver {
                 .map(|(c, (((wsc, xc), vc), wc))| {
                     let mut acc = GrainAcc {
                         // Room for as many events per grain as the last step's average.
-                        events: Vec::with_capacity(events_hint * xc.len() / n.max(1)),
+                        events: Vec::with_capacity({
+                            let h = this.events_hint.get(c).map_or(0, |&h| h as usize);
+                            h + h / 8
+                        }),
                         loads: vec![WallLoad::default(); walls.len()],
                         ..Default::default()
                     };
@@ -939,6 +943,10 @@ impl DemSolver {
                 events: Vec::with_capacity(n_events),
                 ..GrainAcc::default()
             };
+            let chunk_events: Vec<u32> = parts
+                .iter()
+                .map(|p| p.as_ref().map_or(0, |a| a.events.len() as u32))
+                .collect();
             let mut first_err = None;
             for p in parts {
                 match p {
@@ -948,11 +956,13 @@ impl DemSolver {
                     }
                 }
             }
-            match first_err {
+            let acc = match first_err {
                 Some(e) => Err(e),
                 None => Ok(total),
-            }
+            };
+            (chunk_events, acc)
         };
+        self.events_hint = chunk_events;
         let mut acc = match acc {
             Ok(a) => a,
             Err(e) => {
@@ -1035,7 +1045,6 @@ impl DemSolver {
                 })
                 .collect(),
         };
-        self.events_hint = report.events.len();
         self.steps += 1;
         Ok(report)
     }
