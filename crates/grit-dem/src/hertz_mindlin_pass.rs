@@ -155,13 +155,7 @@ impl DemSolver {
         let (alpha, friction) = (law.alpha, law.friction);
         let omega = if ROT { g.omega.unwrap_or(&[]) } else { &[] };
         // The Rayleigh-time factor when one material gives it (else `rayleigh_pair` per pair).
-        let ray_one = match (
-            self.config.rayleigh_fraction,
-            self.rayleigh_per_radius.as_slice(),
-        ) {
-            (Some(_), [c]) => Some(*c),
-            _ => None,
-        };
+        let ray_one = self.rayleigh_one();
         let mut acc: ChunkAcc = (Q2::NONE, f64::INFINITY, 0, Vec::new(), false);
         let outs = xc.iter_mut().zip(fc.iter_mut()).zip(ac.iter_mut());
         for (o, (((xi_out, pf), act), ((((&i, &j), &was), &local), old_xi))) in

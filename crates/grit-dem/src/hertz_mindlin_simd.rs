@@ -114,13 +114,7 @@ impl DemSolver {
         let (was_, local_, old_) = (&p.active[lo..hi], &p.local[lo..hi], &p.state.xi[lo..hi]);
         let (fc, ac) = (&mut fc[..len], &mut ac[..len]);
         let omega = if ROT { g.omega.unwrap_or(&[]) } else { &[] };
-        let ray_one = match (
-            self.config.rayleigh_fraction,
-            self.rayleigh_per_radius.as_slice(),
-        ) {
-            (Some(_), [c]) => Some(*c),
-            _ => None,
-        };
+        let ray_one = self.rayleigh_one();
         let splat = |x: f64| _mm256_set1_pd(x);
         let (zero, one) = (splat(0.0), splat(1.0));
         let sign = splat(-0.0);

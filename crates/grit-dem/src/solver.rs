@@ -579,6 +579,18 @@ impl DemSolver {
         (Q2::new(m_star, r_star, p.e_star, mv2), tr)
     }
 
+    /// The Rayleigh time per radius [s/m] when the step limit uses it and one material gives
+    /// it (the pair loops then take c min(r_i, r_j) instead of `rayleigh_pair`).
+    fn rayleigh_one(&self) -> Option<f64> {
+        match (
+            self.config.rayleigh_fraction,
+            self.rayleigh_per_radius.as_slice(),
+        ) {
+            (Some(_), [c]) => Some(*c),
+            _ => None,
+        }
+    }
+
     /// Smaller Rayleigh time of the two grains of a touching pair [s] (infinite when unused).
     #[inline(always)]
     fn rayleigh_pair(&self, g: &PairGrains, i: usize, j: usize) -> f64 {

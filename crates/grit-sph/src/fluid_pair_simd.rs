@@ -31,7 +31,7 @@
 
 use crate::cell_grid::CellGrid;
 use crate::fluid_rates::{PairContext, PairData, PhaseConst, Rates};
-use crate::pair_once::FluidShare;
+use crate::pair_once::{FluidShare, add_share};
 use crate::settings::{DensityDiffusion, DensityMethod};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
@@ -375,14 +375,7 @@ pub(crate) fn scalar_pairs(
         let pl = &ctx.packed[l];
         ctx.fluid_pair::<true>(i, j, me, pl, ci, d, cand.r2[c], out, &mut other);
         out.neighbours += 1;
-        let a = &mut acc[l];
-        if a.pairs == 0 {
-            touched.push(l as u32);
-        }
-        a.acceleration += other.acceleration;
-        a.density_rate += other.density_rate;
-        a.energy_rate += other.energy_rate;
-        a.pairs += 1;
+        add_share(acc, touched, l, &other);
     }
 }
 

@@ -41,6 +41,21 @@ pub(crate) struct FluidShare {
     pub pairs: u32,
 }
 
+/// Adds the l side `other` of one pair to the running share `acc[l]`, listing `l` in
+/// `touched` on its first pair (the scalar loop's accumulation; the AVX2 kernel's tail uses it
+/// too).
+#[inline(always)]
+pub(crate) fn add_share(acc: &mut [FluidShare], touched: &mut Vec<u32>, l: usize, other: &Rates) {
+    let a = &mut acc[l];
+    if a.pairs == 0 {
+        touched.push(l as u32);
+    }
+    a.acceleration += other.acceleration;
+    a.density_rate += other.density_rate;
+    a.energy_rate += other.energy_rate;
+    a.pairs += 1;
+}
+
 /// Force of one fluid particle on one wall particle.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct WallShare {
@@ -121,14 +136,7 @@ impl ChunkOut {
                         let pl = &ctx.packed[l];
                         ctx.fluid_pair::<true>(i, j, &me, pl, ci, d, r2, &mut out, &mut other);
                         out.neighbours += 1;
-                        let a = &mut acc[l];
-                        if a.pairs == 0 {
-                            touched.push(l as u32);
-                        }
-                        a.acceleration += other.acceleration;
-                        a.density_rate += other.density_rate;
-                        a.energy_rate += other.energy_rate;
-                        a.pairs += 1;
+                        add_share(acc, touched, l, &other);
                     }
                 });
             }
