@@ -52,7 +52,7 @@ const _: () = assert!(core::mem::offset_of!(FluidShare, density_rate) == 24);
 
 /// Pairs per group.
 #[cfg(target_arch = "x86_64")]
-const LANES: usize = 4;
+pub(crate) const LANES: usize = 4;
 
 /// The accepted fluid candidates of one particle k (slots l > k, in the grid's visit order),
 /// structure of arrays; kept between particles so its vectors keep their capacity. The
@@ -61,17 +61,17 @@ const LANES: usize = 4;
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Candidates {
     /// Number of candidates.
-    n: usize,
+    pub(crate) n: usize,
     /// Slot l of the neighbour in the fluid grid's cell order.
-    slot: Vec<u32>,
+    pub(crate) slot: Vec<u32>,
     /// Particle index j of the neighbour.
-    index: Vec<u32>,
+    pub(crate) index: Vec<u32>,
     /// `x_i - x_j` (minimum image), m, per axis.
-    dx: Vec<f64>,
-    dy: Vec<f64>,
-    dz: Vec<f64>,
+    pub(crate) dx: Vec<f64>,
+    pub(crate) dy: Vec<f64>,
+    pub(crate) dz: Vec<f64>,
     /// `|x_i - x_j|^2`, m^2.
-    r2: Vec<f64>,
+    pub(crate) r2: Vec<f64>,
 }
 
 impl Candidates {
@@ -198,6 +198,18 @@ fn kernel_constants(kernel: &WendlandC2) -> Option<(f64, f64)> {
     same.then_some((m5a, inv_h))
 }
 
+/// Proof that this CPU has AVX and AVX2: only [`Avx2::detect`] makes one, so a function that
+/// takes it may call `#[target_feature(enable = "avx,avx2")]` code.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Avx2(());
+
+impl Avx2 {
+    /// `Some` where the CPU reports AVX and AVX2 at run time (check once per pass, not per pair).
+    pub(crate) fn detect() -> Option<Self> {
+        avx2_detected().then_some(Self(()))
+    }
+}
+
 /// Whether this CPU runs the kernel (checked once per pass by [`FluidSimd::plan`]).
 fn avx2_detected() -> bool {
     #[cfg(target_arch = "x86_64")]
@@ -214,9 +226,7 @@ impl FluidSimd {
     /// The kernel's constants for this pass, or `None` (scalar path) when the CPU lacks AVX2
     /// or the settings are not served (see [`FluidSimd::for_settings`]).
     pub(crate) fn plan(ctx: &PairContext) -> Option<Self> {
-        if !avx2_detected() {
-            return None;
-        }
+        Avx2::detect()?;
         Self::for_settings(ctx).map(|s| Self { avx2: true, ..s })
     }
 
@@ -255,12 +265,7 @@ impl FluidSimd {
         })
     }
 
-    /// Collects into `cand` (emptied first) the slots `first..` of `grid` within `radius` (m)
-    /// of `q` (m) with `r2 > 0` that `blocked(j, d)` does not reject, in the order of
-    /// [`CellGrid::for_each_slot_from`] with the same `d = q - x_j` and `r2` bits: the scalar
-    /// loop's candidate filter. With AVX2, cells whose slot ranges follow each other with the
-    /// same periodic shift are tested as one run, four slots at a time, the accepted lanes
-    /// packed without branches; `blocked` is then asked in order.
+    /// [`collect_candidates`] with this pass's AVX2 decision.
     pub(crate) fn collect(
         &self,
         grid: &CellGrid,
@@ -268,22 +273,10 @@ impl FluidSimd {
         radius: f64,
         first: usize,
         cand: &mut Candidates,
-        mut blocked: impl FnMut(usize, DVec3) -> bool,
+        blocked: impl FnMut(usize, DVec3) -> bool,
     ) {
-        cand.clear();
-        let r2max = radius * radius;
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2 {
-            // SAFETY: `avx2` is true only when `plan` found AVX and AVX2 on this CPU.
-            unsafe { avx2::collect(grid, q, radius, first, cand) };
-            cand.finish(grid.cell_order(), &mut blocked);
-            return;
-        }
-        let pos = grid.sorted_positions();
-        grid.for_each_range_from(q, radius, first, |qs, s, e| {
-            scalar_scan(pos, qs, s, e, r2max, cand);
-        });
-        cand.finish(grid.cell_order(), &mut blocked);
+        let avx2 = self.avx2.then_some(Avx2(()));
+        collect_candidates(avx2, grid, q, radius, first, cand, blocked);
     }
 
     /// Evaluates the candidates `cand` of fluid particle i (its data `me`, phase constants
@@ -311,6 +304,41 @@ impl FluidSimd {
         }
         scalar_pairs(ctx, i, me, ci, cand, done, out, acc, touched);
     }
+}
+
+/// Collects into `cand` (emptied first) the slots `first..` of `grid` within `radius` (m) of
+/// `q` (m) with `r2 > 0` that `blocked(j, d)` does not reject, in the order of
+/// [`CellGrid::for_each_slot_from`] with the same `d = q - x_j` and `r2` bits: the scalar
+/// loop's candidate filter (also the gathers' filter of `for_each_within` with `first = 0`,
+/// less the `r2 == 0` slot). With `Some(avx2)` (a token only [`Avx2::detect`] gives), cells
+/// whose slot ranges follow each other with the same periodic shift are tested as one run,
+/// four slots at a time, the accepted lanes packed without branches; `blocked` is then asked
+/// in order.
+pub(crate) fn collect_candidates(
+    avx2: Option<Avx2>,
+    grid: &CellGrid,
+    q: DVec3,
+    radius: f64,
+    first: usize,
+    cand: &mut Candidates,
+    mut blocked: impl FnMut(usize, DVec3) -> bool,
+) {
+    cand.clear();
+    let r2max = radius * radius;
+    #[cfg(target_arch = "x86_64")]
+    if avx2.is_some() {
+        // SAFETY: an `Avx2` token exists only where `Avx2::detect` found AVX and AVX2.
+        unsafe { avx2::collect(grid, q, radius, first, cand) };
+        cand.finish(grid.cell_order(), &mut blocked);
+        return;
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = avx2;
+    let pos = grid.sorted_positions();
+    grid.for_each_range_from(q, radius, first, |qs, s, e| {
+        scalar_scan(pos, qs, s, e, r2max, cand);
+    });
+    cand.finish(grid.cell_order(), &mut blocked);
 }
 
 /// The scalar candidate test of `CellGrid::visit` and `ChunkOut::fill` on slots `s..e` of the
@@ -380,7 +408,7 @@ pub(crate) fn scalar_pairs(
 }
 
 #[cfg(target_arch = "x86_64")]
-mod avx2 {
+pub(crate) mod avx2 {
     use super::{Candidates, Diffusion, FluidSimd, LANES, PACK, scalar_scan};
     use crate::cell_grid::CellGrid;
     use crate::fluid_rates::{PairContext, PairData, Rates};
@@ -391,14 +419,14 @@ mod avx2 {
     /// `mask ? t : f` per lane (mask lanes all ones or all zeros).
     #[inline]
     #[target_feature(enable = "avx,avx2")]
-    fn sel(mask: __m256d, t: __m256d, f: __m256d) -> __m256d {
+    pub(crate) fn sel(mask: __m256d, t: __m256d, f: __m256d) -> __m256d {
         _mm256_blendv_pd(f, t, mask)
     }
 
     /// `a . b` per lane as glam's `DVec3::dot` computes it: `(a0 b0 + a1 b1) + a2 b2`.
     #[inline]
     #[target_feature(enable = "avx,avx2")]
-    fn dot(a: [__m256d; 3], b: [__m256d; 3]) -> __m256d {
+    pub(crate) fn dot(a: [__m256d; 3], b: [__m256d; 3]) -> __m256d {
         _mm256_add_pd(
             _mm256_add_pd(_mm256_mul_pd(a[0], b[0]), _mm256_mul_pd(a[1], b[1])),
             _mm256_mul_pd(a[2], b[2]),
@@ -408,7 +436,7 @@ mod avx2 {
     /// Four lanes stored to an array.
     #[inline]
     #[target_feature(enable = "avx,avx2")]
-    fn lanes(v: __m256d) -> [f64; LANES] {
+    pub(crate) fn lanes(v: __m256d) -> [f64; LANES] {
         let mut out = [0.0; LANES];
         // SAFETY: `out` holds four f64 (unaligned store).
         unsafe { _mm256_storeu_pd(out.as_mut_ptr(), v) };
@@ -419,7 +447,7 @@ mod avx2 {
     /// `o + 4 <= len` excludes).
     #[inline]
     #[target_feature(enable = "avx,avx2")]
-    fn load4(v: &[f64], o: usize) -> __m256d {
+    pub(crate) fn load4(v: &[f64], o: usize) -> __m256d {
         let s = &v[o..o + LANES];
         // SAFETY: `s` is a bounds-checked subslice of four f64 (unaligned load).
         unsafe { _mm256_loadu_pd(s.as_ptr()) }
@@ -438,7 +466,7 @@ mod avx2 {
     /// Columns of the 4 x 4 matrix with rows `r` (lane k of column c = `r[k][c]`).
     #[inline]
     #[target_feature(enable = "avx,avx2")]
-    fn transpose(r: [__m256d; 4]) -> [__m256d; 4] {
+    pub(crate) fn transpose(r: [__m256d; 4]) -> [__m256d; 4] {
         let t0 = _mm256_unpacklo_pd(r[0], r[1]);
         let t1 = _mm256_unpackhi_pd(r[0], r[1]);
         let t2 = _mm256_unpacklo_pd(r[2], r[3]);
@@ -565,7 +593,7 @@ mod avx2 {
     /// Stores four lanes at `v[o..o + 4]` (a bounds-checked subslice).
     #[inline]
     #[target_feature(enable = "avx,avx2")]
-    fn store4(v: &mut [f64], o: usize, x: __m256d) {
+    pub(crate) fn store4(v: &mut [f64], o: usize, x: __m256d) {
         let s = &mut v[o..o + LANES];
         // SAFETY: `s` is a bounds-checked subslice of four f64 (unaligned store).
         unsafe { _mm256_storeu_pd(s.as_mut_ptr(), x) }
