@@ -64,7 +64,8 @@ pub(crate) struct Candidates {
     pub(crate) n: usize,
     /// Slot l of the neighbour in the fluid grid's cell order.
     pub(crate) slot: Vec<u32>,
-    /// Particle index j of the neighbour.
+    /// Particle index j of the neighbour (filled by [`collect_candidates`], not by
+    /// [`FluidSimd::collect_unblocked`]).
     pub(crate) index: Vec<u32>,
     /// `x_i - x_j` (minimum image), m, per axis.
     pub(crate) dx: Vec<f64>,
@@ -279,6 +280,30 @@ impl FluidSimd {
         collect_candidates(avx2, grid, q, radius, first, cand, blocked);
     }
 
+    /// [`collect_candidates`] for a gather with nothing to reject (no occluders): the same
+    /// candidates, but `cand.index` is not filled (the kernel reads the records by slot and the
+    /// scalar tail looks the index up), which saves the pass over the list.
+    pub(crate) fn collect_unblocked(
+        &self,
+        grid: &CellGrid,
+        q: DVec3,
+        radius: f64,
+        first: usize,
+        cand: &mut Candidates,
+    ) {
+        cand.clear();
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is true only when `plan` found AVX and AVX2 on this CPU.
+            unsafe { avx2::collect(grid, q, radius, first, cand) };
+            return;
+        }
+        let (pos, r2max) = (grid.sorted_positions(), radius * radius);
+        grid.for_each_range_from(q, radius, first, |qs, s, e| {
+            scalar_scan(pos, qs, s, e, r2max, cand);
+        });
+    }
+
     /// Evaluates the candidates `cand` of fluid particle i (its data `me`, phase constants
     /// `ci`), adding its own side to `out` and the other sides to `acc[l]` (pushing `l` to
     /// `touched` on first touch), in pair order: exactly what the scalar loop of
@@ -396,8 +421,11 @@ pub(crate) fn scalar_pairs(
     acc: &mut [FluidShare],
     touched: &mut Vec<u32>,
 ) {
+    let order = ctx.grid.cell_order();
     for c in from..cand.len() {
-        let (l, j) = (cand.slot[c] as usize, cand.index[c] as usize);
+        // The index by slot (`cand.index` is not filled by `collect_unblocked`).
+        let l = cand.slot[c] as usize;
+        let j = order[l] as usize;
         let d = DVec3::new(cand.dx[c], cand.dy[c], cand.dz[c]);
         let mut other = Rates::default();
         let pl = &ctx.packed[l];

@@ -125,9 +125,13 @@ impl ChunkOut {
             let ci = &ctx.phases[ctx.phase[i] as usize];
             if let Some(simd) = simd {
                 let cand = &mut self.candidates;
-                simd.collect(grid, xi, support, k + 1, cand, |j, d| {
-                    ctx.occlusion.blocks_fluid(i, j, d)
-                });
+                if ctx.occlusion.is_empty() {
+                    simd.collect_unblocked(grid, xi, support, k + 1, cand);
+                } else {
+                    simd.collect(grid, xi, support, k + 1, cand, |j, d| {
+                        ctx.occlusion.blocks_fluid(i, j, d)
+                    });
+                }
                 simd.fluid_pairs(ctx, i, &me, ci, cand, &mut out, acc, touched);
             } else {
                 grid.for_each_slot_from(xi, support, k + 1, |l, j, d, r2| {

@@ -285,6 +285,13 @@ impl Occlusion {
         false
     }
 
+    /// Whether no fluid particle is flagged (no occluder near any fluid): then no pair is
+    /// blocked, and gathers may skip the test.
+    #[inline]
+    pub(crate) fn is_empty(&self) -> bool {
+        self.start.is_empty()
+    }
+
     /// Whether the fluid pair (i, j) with `d = x_i - x_j` (minimum image, m) is occluded.
     #[inline]
     pub(crate) fn blocks_fluid(&self, i: usize, j: usize, d: DVec3) -> bool {
