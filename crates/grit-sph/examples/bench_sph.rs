@@ -8,10 +8,11 @@
 //!    and 1e6 particles, to show the cost per particle-step stays flat.
 //!
 //! `cargo run --release -p grit-sph --example bench_sph [-- --dx 0.04 --end-time 1.0
-//! --h-over-dx 1.5 --threads 1,2 --max 1000000 --skip-spheric --skip-cube]`
+//! --h-over-dx 1.5 --cfl 0.25 --threads 1,2 --max 1000000 --skip-spheric --skip-cube]`
 //!
 //! `--h-over-dx` sets the smoothing ratio of the SPHERIC-2 scene only (as `h_over_dx` in
 //! `data/cases/sph_spheric2.ron`; at most 1.5, the 3 wall layers' reach); the cube keeps 1.5.
+//! `--cfl` sets the SPHERIC-2 scene's CFL coefficient (as `cfl` there; default 0.25).
 //!
 //! CPU time is the process's utime + stime from /proc/self/stat (clock ticks of 1/100 s).
 
@@ -93,7 +94,7 @@ fn print_phases(t: &PhaseTimings) -> String {
 const WALL_LAYERS: usize = 3;
 
 /// SPHERIC test 2 scene (geometry as in tests/src/cases/sph_spheric2.rs).
-fn spheric2(dx: f64, h_over_dx: f64) -> (SphSolver, Fluid, Vec<WallSet>) {
+fn spheric2(dx: f64, h_over_dx: f64, cfl: f64) -> (SphSolver, Fluid, Vec<WallSet>) {
     let g: f64 = 9.81;
     let depth: f64 = 0.55;
     let c0 = 10.0 * (2.0 * g * depth).sqrt();
@@ -105,6 +106,7 @@ fn spheric2(dx: f64, h_over_dx: f64) -> (SphSolver, Fluid, Vec<WallSet>) {
     };
     let mut settings = SphSettings::new(dx, water(c0, 0.02), domain);
     settings.h_over_dx = h_over_dx;
+    settings.cfl = cfl;
     let solver = SphSolver::new(settings).expect("settings");
     let model = WallModel::Adami {
         slip: Slip::FreeSlip,
@@ -159,8 +161,9 @@ fn spheric2(dx: f64, h_over_dx: f64) -> (SphSolver, Fluid, Vec<WallSet>) {
     (solver, fluid, walls)
 }
 
-fn bench_spheric2(dx: f64, h_over_dx: f64, end_time: f64, threads: usize) {
-    let (mut solver, mut fluid, mut walls) = spheric2(dx, h_over_dx);
+fn bench_spheric2(o: &Options, threads: usize) {
+    let (dx, h_over_dx, cfl, end_time) = (o.dx, o.h_over_dx, o.cfl, o.end_time);
+    let (mut solver, mut fluid, mut walls) = spheric2(dx, h_over_dx, cfl);
     let nw: usize = walls.iter().map(|w| w.len()).sum();
     let (w0, c0) = (Instant::now(), cpu_time());
     let mut t = PhaseTimings::default();
@@ -181,7 +184,7 @@ fn bench_spheric2(dx: f64, h_over_dx: f64, end_time: f64, threads: usize) {
     }
     let (wall, cpu) = (w0.elapsed().as_secs_f64(), cpu_time() - c0);
     println!(
-        "SPHERIC-2 dx = {dx}, h/dx = {h_over_dx} to t = {end_time} s, {threads} thread(s): {} fluid + {nw} wall particles, {steps} steps, \
+        "SPHERIC-2 dx = {dx}, h/dx = {h_over_dx}, CFL {cfl} to t = {end_time} s, {threads} thread(s): {} fluid + {nw} wall particles, {steps} steps, \
          wall {wall:.1} s, CPU {cpu:.1} s, {:.3} M fluid particle-steps per wall s, {:.3} M per CPU s \
          (PySPH 1.0b2: 219.6 s on one core, 0.096 M/s); load {}",
         fluid.len(),
@@ -259,7 +262,7 @@ fn bench_cube(n_side: usize, steps: usize, threads: usize) {
 
 /// Command-line usage, printed by `--help` and after a bad argument.
 const USAGE: &str = "usage: bench_sph [--dx METRES (0.04)] [--end-time SECONDS (1.0)] \
-[--h-over-dx RATIO in (0, 1.5] (1.5)] [--threads N[,N...] (1,2)] [--max PARTICLES (1000000)] [--skip-spheric] [--skip-cube]";
+[--h-over-dx RATIO in (0, 1.5] (1.5)] [--cfl COEFFICIENT (0.25)] [--threads N[,N...] (1,2)] [--max PARTICLES (1000000)] [--skip-spheric] [--skip-cube]";
 
 /// The value after `name` parsed as `T` and accepted by `ok`, the default when `name` is
 /// absent, or an error naming the argument and the value.
@@ -281,10 +284,32 @@ fn parsed<T: std::str::FromStr>(
     }
 }
 
-/// Checks every argument (unknown ones are refused, not ignored) and reads the options:
-/// (dx in m, SPHERIC-2 h/dx, end time in s, thread counts, largest cube particle count).
-fn options(args: &[String]) -> Result<(f64, f64, f64, Vec<usize>, usize), String> {
-    let valued = ["--dx", "--h-over-dx", "--end-time", "--threads", "--max"];
+/// The command-line options.
+struct Options {
+    /// SPHERIC-2 particle spacing, m.
+    dx: f64,
+    /// SPHERIC-2 smoothing ratio h/dx.
+    h_over_dx: f64,
+    /// SPHERIC-2 CFL coefficient.
+    cfl: f64,
+    /// SPHERIC-2 end time, s.
+    end_time: f64,
+    /// Rayon thread counts to run.
+    threads: Vec<usize>,
+    /// Largest periodic-cube particle count.
+    max: usize,
+}
+
+/// Checks every argument (unknown ones are refused, not ignored) and reads the options.
+fn options(args: &[String]) -> Result<Options, String> {
+    let valued = [
+        "--dx",
+        "--h-over-dx",
+        "--cfl",
+        "--end-time",
+        "--threads",
+        "--max",
+    ];
     let mut k = 1;
     while k < args.len() {
         match args[k].as_str() {
@@ -297,6 +322,7 @@ fn options(args: &[String]) -> Result<(f64, f64, f64, Vec<usize>, usize), String
     // The wall layers hold the kernel support 2h only up to h/dx = WALL_LAYERS / 2.
     let most = WALL_LAYERS as f64 / 2.0;
     let h_over_dx = parsed(args, "--h-over-dx", 1.5, |x: &f64| *x > 0.0 && *x <= most)?;
+    let cfl = parsed(args, "--cfl", 0.25, |x: &f64| x.is_finite() && *x > 0.0)?;
     let end_time = parsed(args, "--end-time", 1.0, |x: &f64| x.is_finite() && *x > 0.0)?;
     let max = parsed(args, "--max", 1_000_000usize, |_| true)?;
     let threads = match args.iter().position(|a| a == "--threads") {
@@ -309,7 +335,14 @@ fn options(args: &[String]) -> Result<(f64, f64, f64, Vec<usize>, usize), String
                 .ok_or(format!("--threads {v}: give counts >= 1, comma-separated"))?
         }
     };
-    Ok((dx, h_over_dx, end_time, threads, max))
+    Ok(Options {
+        dx,
+        h_over_dx,
+        cfl,
+        end_time,
+        threads,
+        max,
+    })
 }
 
 fn main() {
@@ -318,7 +351,7 @@ fn main() {
         println!("{USAGE}");
         return;
     }
-    let (dx, h_over_dx, end_time, threads, max) = match options(&args) {
+    let o = match options(&args) {
         Ok(o) => o,
         Err(e) => {
             eprintln!("bench_sph: {e}\n{USAGE}");
@@ -327,20 +360,21 @@ fn main() {
     };
     let flag = |name: &str| args.iter().any(|a| a == name);
     println!(
-        "grit-sph bench (Wendland C2, h/dx = {h_over_dx} for SPHERIC-2 and 1.5 for the cube, Tait, continuity + Fourtakas diffusion, AV + Morris, Adami walls)"
+        "grit-sph bench (Wendland C2, h/dx = {} for SPHERIC-2 and 1.5 for the cube, Tait, continuity + Fourtakas diffusion, AV + Morris, Adami walls)",
+        o.h_over_dx
     );
-    for &n in &threads {
+    for &n in &o.threads {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build()
             .expect("pool");
         pool.install(|| {
             if !flag("--skip-spheric") {
-                bench_spheric2(dx, h_over_dx, end_time, n);
+                bench_spheric2(&o, n);
             }
             if !flag("--skip-cube") {
                 for (n_side, steps) in [(22usize, 40usize), (47, 8), (100, 2)] {
-                    if n_side * n_side * n_side <= max {
+                    if n_side * n_side * n_side <= o.max {
                         bench_cube(n_side, steps, n);
                     }
                 }

@@ -61,6 +61,11 @@ pub(crate) struct Params {
     /// the speed-accuracy study of issue #5 (docs/PERFORMANCE.md, grit-sph Speed).
     #[serde(default)]
     h_over_dx: Option<f64>,
+    /// CFL coefficient `C_cfl` of the step limit `C_cfl h / (c + |v|)`; absent: grit-sph's
+    /// default (`SphSettings::new`, 0.25). For the speed-accuracy study of issue #5
+    /// (docs/PERFORMANCE.md, grit-sph Speed); grit-sph refuses values <= 0.
+    #[serde(default)]
+    cfl: Option<f64>,
 }
 
 /// Wall layers of the tank and the box (spacing dx each): they hold the kernel support 2h only
@@ -229,6 +234,9 @@ pub(crate) fn run_spheric2(ctx: &CaseContext, p: Params) -> Result<Vec<Observabl
         }
         settings.h_over_dx = h;
     }
+    if let Some(c) = p.cfl {
+        settings.cfl = c;
+    }
     let mut solver = SphSolver::new(settings).map_err(|e| e.to_string())?;
     let model = WallModel::Adami {
         slip: Slip::FreeSlip,
@@ -360,6 +368,7 @@ mod tests {
         let default = SphSettings::new(p.spacing, phase, domain).h_over_dx;
         assert_eq!(p.h_over_dx, None);
         assert_eq!(default, 1.5);
+        assert_eq!(p.cfl, None);
     }
 
     /// An h/dx whose support 2h reaches past the 3 wall layers is refused with the value named,
