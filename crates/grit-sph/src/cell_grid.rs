@@ -447,6 +447,61 @@ mod tests {
     }
 
     #[test]
+    fn finds_every_neighbour_beyond_the_bounds_and_on_cell_faces() {
+        // Edge cells hold the particles outside the bounds on non-periodic axes, and points on
+        // cell faces sit exactly between two cells: every particle within the radius must
+        // still be found (O(n^2) search).
+        let mut rnd = uniform(4242);
+        let (min, max) = (DVec3::ZERO, DVec3::new(1.0, 0.7, 0.5));
+        let cell = 0.12;
+        let mut pts: Vec<DVec3> = (0..400)
+            .map(|_| DVec3::new(rnd() * 1.4 - 0.2, rnd() * 1.1 - 0.2, rnd() * 0.9 - 0.2))
+            .collect();
+        // On cell faces (multiples of cell / 2) and exactly one radius apart.
+        for k in 0..6 {
+            let c = 0.06 * k as f64;
+            pts.push(DVec3::new(c, 0.12, 0.18));
+            pts.push(DVec3::new(c + cell, 0.12, 0.18));
+            pts.push(DVec3::new(c, 0.12 + 0.06, 0.18 + 0.06));
+        }
+        for periodic in [[false; 3], [true, false, false], [false, true, true]] {
+            let wrap = |mut d: DVec3| {
+                for a in 0..3 {
+                    if periodic[a] {
+                        let l = max[a] - min[a];
+                        d[a] -= l * (d[a] / l).round();
+                    }
+                }
+                d
+            };
+            let inside: Vec<DVec3> = pts
+                .iter()
+                .map(|p| {
+                    let mut p = *p;
+                    for a in 0..3 {
+                        if periodic[a] {
+                            p[a] = min[a] + (p[a] - min[a]).rem_euclid(max[a] - min[a]);
+                        }
+                    }
+                    p
+                })
+                .collect();
+            let mut g = CellGrid::default();
+            g.rebuild(min, max, cell, periodic, &inside);
+            for (k, q) in inside.iter().enumerate() {
+                let radius = cell * [1.0, 0.5, 0.77][k % 3];
+                let mut found = Vec::new();
+                g.for_each_within(&inside, *q, radius, |j, _, _| found.push(j));
+                found.sort();
+                let brute: Vec<usize> = (0..inside.len())
+                    .filter(|&j| wrap(*q - inside[j]).length_squared() < radius * radius)
+                    .collect();
+                assert_eq!(found, brute, "{periodic:?} q {q} r {radius}");
+            }
+        }
+    }
+
+    #[test]
     fn trimmed_query_visits_the_same_particles_in_the_same_order() {
         // The trimmed visitor must give exactly the full block's visits (same j, same bits of
         // d and r2, same order) for any radius up to the cell, periodic or not, including
