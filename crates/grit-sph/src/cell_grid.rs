@@ -260,7 +260,7 @@ impl CellGrid {
         mut f: F,
     ) {
         let r2max = radius * radius;
-        self.ranges::<TRIM, false, _>(q, radius, first, |qs, s, e| {
+        self.ranges::<TRIM, _>(q, radius, first, |qs, s, e| {
             for k in s..e {
                 let d = qs - self.sorted_pos[k];
                 let r2 = d.length_squared();
@@ -286,7 +286,7 @@ impl CellGrid {
         first: usize,
         f: F,
     ) {
-        self.ranges::<false, true, F>(q, radius, first, f);
+        self.ranges::<false, F>(q, radius, first, f);
     }
 
     /// Positions in cell order (slot k holds particle `cell_order()[k]`), m.
@@ -294,10 +294,12 @@ impl CellGrid {
         &self.sorted_pos
     }
 
-    /// The cell walk behind [`CellGrid::visit`]: `f(qs, s, e)` per visited cell, in order;
-    /// with `ROWS`, per row where the row's cells are consecutive with one x shift.
+    /// The cell walk behind [`CellGrid::visit`]: `f(qs, s, e)` per visited cell, in order,
+    /// or per row where the row's cells are consecutive with one x shift (their slots are then
+    /// one range: the same slots in the same order, with fewer calls; 5 % of a SPHERIC-2 run
+    /// against one call per cell in the scalar gathers).
     #[inline(always)]
-    fn ranges<const TRIM: bool, const ROWS: bool, F: FnMut(DVec3, usize, usize)>(
+    fn ranges<const TRIM: bool, F: FnMut(DVec3, usize, usize)>(
         &self,
         q: DVec3,
         radius: f64,
@@ -308,22 +310,37 @@ impl CellGrid {
             return;
         }
         let mut q = q;
-        let mut ranges = [[0usize; 5]; 3];
-        let mut shifts = [[0.0f64; 5]; 3];
-        let mut counts = [0usize; 3];
-        // The cell the visited 5^3 block is centred on (clamped into the grid).
+        // The query's cell per axis (periodic axes: of the wrapped point, clamped; others
+        // unclamped) and the cell the visited 5^3 block is centred on (clamped into the grid):
+        // a query from a cell with no particle within two cells returns before the walk.
+        let mut cell = [0i64; 3];
         let mut centre = [0usize; 3];
         for a in 0..3 {
             let d = self.dims[a] as i64;
+            if self.periodic[a] {
+                let l = self.length[a];
+                q[a] = self.min[a] + (q[a] - self.min[a]).rem_euclid(l);
+                cell[a] = self.axis_cell(q, a).clamp(0, d - 1);
+            } else {
+                cell[a] = self.axis_cell(q, a);
+            }
+            centre[a] = cell[a].clamp(0, d - 1) as usize;
+        }
+        if !self.near[(centre[2] * self.dims[1] + centre[1]) * self.dims[0] + centre[0]] {
+            return;
+        }
+        let mut ranges = [[0usize; 5]; 3];
+        let mut shifts = [[0.0f64; 5]; 3];
+        let mut counts = [0usize; 3];
+        for a in 0..3 {
+            let d = self.dims[a] as i64;
+            let v = cell[a];
             let mut n = 0;
             // Offsets k (relative to the query's cell) of the cells the ball can reach; the
             // ball's ends are padded by 1e-6 cell against rounding in the cell arithmetic.
             let (mut klo, mut khi) = (-2i64, 2i64);
             if self.periodic[a] {
                 let l = self.length[a];
-                q[a] = self.min[a] + (q[a] - self.min[a]).rem_euclid(l);
-                let v = self.axis_cell(q, a).clamp(0, d - 1);
-                centre[a] = v as usize;
                 if TRIM {
                     let (lo, hi) = self.ball_cells(q, radius, a);
                     klo = klo.max(lo - v);
@@ -343,8 +360,6 @@ impl CellGrid {
                     n += 1;
                 }
             } else {
-                let v = self.axis_cell(q, a);
-                centre[a] = v.clamp(0, d - 1) as usize;
                 let (mut clo, mut chi) = (0, d - 1);
                 if TRIM {
                     let (lo, hi) = self.ball_cells(q, radius, a);
@@ -366,12 +381,8 @@ impl CellGrid {
             }
             counts[a] = n;
         }
-        if !self.near[(centre[2] * self.dims[1] + centre[1]) * self.dims[0] + centre[0]] {
-            return;
-        }
         // Whether each row's cells are consecutive (so their slots too) under one x shift.
-        let xrun = ROWS
-            && counts[0] > 0
+        let xrun = counts[0] > 0
             && (1..counts[0]).all(|ix| {
                 ranges[0][ix] == ranges[0][ix - 1] + 1
                     && shifts[0][ix].to_bits() == shifts[0][0].to_bits()

@@ -19,7 +19,7 @@ use crate::cell_grid::CellGrid;
 use crate::fluid::Fluid;
 use crate::settings::{Domain, ParticleShifting};
 use crate::wall::{WallModel, WallSet};
-use crate::wall_guard::first_crossing;
+use crate::wall_guard::{SurfaceGrid, first_crossing};
 use crate::wall_occlusion::Occlusion;
 use crate::wendland::WendlandC2;
 use glam::DVec3;
@@ -96,6 +96,7 @@ pub(crate) fn apply(
     grid: &CellGrid,
     walls: &[WallSet],
     wall_grids: &[CellGrid],
+    surface_grids: &[SurfaceGrid],
     occlusion: &Occlusion,
     kernel: &WendlandC2,
     fluid: &mut Fluid,
@@ -136,7 +137,7 @@ pub(crate) fn apply(
             let to = from + dr;
             let blocked = walls
                 .iter()
-                .zip(wall_grids)
+                .zip(surface_grids)
                 .any(|(w, g)| first_crossing(w, g, from, to, radius).is_some());
             if blocked || !dr.is_finite() {
                 DVec3::ZERO

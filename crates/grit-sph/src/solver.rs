@@ -17,7 +17,7 @@ use crate::moving_wall_guard::first_moving_crossing;
 use crate::settings::{DensityMethod, Domain, SphSettings};
 use crate::time_step::{TimeStepLimits, max_acceleration};
 use crate::wall::{WallModel, WallSet};
-use crate::wall_guard::{first_crossing, nearest_surface_sample};
+use crate::wall_guard::{SurfaceGrid, first_crossing, nearest_surface_sample};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -117,6 +117,9 @@ pub struct SphSolver {
     last_interactions: usize,
     /// Wall positions each wall grid was built from (a grid is rebuilt only when they change).
     wall_grid_source: Vec<Vec<DVec3>>,
+    /// Per wall set: its surface samples in a grid with the cells of `wall_grids` (the
+    /// no-penetration guard's queries, `wall_guard.rs`).
+    surface_grids: Vec<SurfaceGrid>,
     /// Pair-loop data in the fluid grid's cell order.
     packed: Vec<PairData>,
     occlusion: crate::wall_occlusion::Occlusion,
@@ -227,6 +230,7 @@ impl SphSolver {
             half_energy: Vec::new(),
             last_interactions: 0,
             wall_grid_source: Vec::new(),
+            surface_grids: Vec::new(),
             packed: Vec::new(),
             occlusion: Default::default(),
             pair_scratch: Default::default(),
@@ -404,10 +408,13 @@ impl SphSolver {
         let s = self.kernel.support();
         self.wall_grids.resize_with(walls.len(), CellGrid::default);
         self.wall_grid_source.resize_with(walls.len(), Vec::new);
-        for ((wall, grid), source) in walls
+        self.surface_grids
+            .resize_with(walls.len(), SurfaceGrid::default);
+        for (((wall, grid), source), surface) in walls
             .iter()
             .zip(self.wall_grids.iter_mut())
             .zip(self.wall_grid_source.iter_mut())
+            .zip(self.surface_grids.iter_mut())
         {
             // Fixed walls: the grid of the same positions is reused (bit-identical).
             if !wall.is_empty() && *source == wall.position {
@@ -433,6 +440,7 @@ impl SphSolver {
                 }
             }
             grid.rebuild(lo, hi, s, d.periodic, &wall.position);
+            surface.rebuild(wall, lo, hi, s, d.periodic);
         }
     }
 
@@ -683,16 +691,20 @@ impl SphSolver {
         for i in 0..n {
             let from = fluid.position[i];
             let mut to = from + self.half_velocity[i] * dt;
-            let walls_here = walls.iter().zip(&self.wall_grids).zip(&moving);
-            for (s, ((wall, grid), &moving)) in walls_here.enumerate() {
+            let walls_here = walls
+                .iter()
+                .zip(&self.wall_grids)
+                .zip(&self.surface_grids)
+                .zip(&moving);
+            for (s, (((wall, grid), surface), &moving)) in walls_here.enumerate() {
                 // Moving walls: drift relative to the wall (moving_wall_guard.rs).
                 let hit = if moving {
                     first_moving_crossing(wall, grid, from, to, dt, radius).map(|c| {
-                        let k = nearest_surface_sample(wall, grid, c.position, radius);
+                        let k = nearest_surface_sample(wall, surface, c.position, radius);
                         (c.position, c.normal, c.wall_velocity, k)
                     })
                 } else {
-                    first_crossing(wall, grid, from, to, radius)
+                    first_crossing(wall, surface, from, to, radius)
                         .map(|c| (c.point, c.normal, DVec3::ZERO, Some(c.sample)))
                 };
                 if let Some((p, nrm, vw, sample)) = hit {
@@ -816,6 +828,7 @@ impl SphSolver {
             &self.grid,
             walls,
             &self.wall_grids,
+            &self.surface_grids,
             &self.occlusion,
             &self.kernel,
             fluid,

@@ -28,6 +28,63 @@ use crate::cell_grid::CellGrid;
 use crate::wall::WallSet;
 use glam::DVec3;
 
+/// The surface samples of one wall set (depth within half a spacing of the surface: the only
+/// particles the guard tests) in a cell grid with the cells of the set's full grid, so a
+/// query visits them in the full grid's order without walking the deeper layers.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SurfaceGrid {
+    grid: CellGrid,
+    /// Index in the wall set of each surface sample, increasing.
+    index: Vec<u32>,
+    /// Positions of the surface samples, m.
+    position: Vec<DVec3>,
+}
+
+impl SurfaceGrid {
+    /// Rebuilds the grid over the surface samples of `wall` with the bounds (m), search radius
+    /// (m) and periodic axes its full grid was built with.
+    pub(crate) fn rebuild(
+        &mut self,
+        wall: &WallSet,
+        min: DVec3,
+        max: DVec3,
+        cell: f64,
+        periodic: [bool; 3],
+    ) {
+        self.index.clear();
+        self.position.clear();
+        for w in 0..wall.len() {
+            if is_surface(wall, w) {
+                self.index.push(w as u32);
+                self.position.push(wall.position[w]);
+            }
+        }
+        self.grid.rebuild(min, max, cell, periodic, &self.position);
+    }
+
+    /// Calls `f(w)` for every surface sample w within `radius` (m) of `q` (m), in the order of
+    /// the full grid's trimmed query.
+    #[inline]
+    fn for_each_within_trimmed(&self, q: DVec3, radius: f64, mut f: impl FnMut(usize)) {
+        self.grid
+            .for_each_within_trimmed(&self.position, q, radius, |k, _, _| {
+                f(self.index[k] as usize)
+            });
+    }
+
+    /// Minimum-image difference `d` (m) of the grid's periodic axes.
+    #[inline]
+    fn image(&self, d: DVec3) -> DVec3 {
+        self.grid.image(d)
+    }
+}
+
+/// Whether wall particle `w` is a surface sample (within half a spacing of the surface).
+#[inline]
+fn is_surface(wall: &WallSet, w: usize) -> bool {
+    wall.depth[w] <= 0.5 * wall.spacing + 1e-12 * wall.spacing
+}
+
 /// Where a drift crossed a wall's surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Crossing {
@@ -46,7 +103,7 @@ pub(crate) struct Crossing {
 /// edge, see the module doc), the particle is put back at `from` instead.
 pub(crate) fn first_crossing(
     wall: &WallSet,
-    grid: &CellGrid,
+    grid: &SurfaceGrid,
     from: DVec3,
     to: DVec3,
     radius: f64,
@@ -92,7 +149,7 @@ fn on_patch(wall: &WallSet, w: usize, lateral: DVec3, n: DVec3) -> bool {
 /// patch normal and the sample index.
 fn first_patch_crossing(
     wall: &WallSet,
-    grid: &CellGrid,
+    grid: &SurfaceGrid,
     from: DVec3,
     to: DVec3,
     radius: f64,
@@ -107,11 +164,9 @@ fn first_patch_crossing(
     // radius plus a margin of 0.1 spacing; it visits a subset of the full query's samples
     // that holds every one that can cross, in the same order, so the result is the same.
     let reach = (patch + half + (to - from).length() + 0.1 * wall.spacing).min(radius);
-    grid.for_each_within_trimmed(&wall.position, to, reach, |w, _, _| {
-        // Surface samples only: the first layer (depth <= spacing/2) or surface particles.
-        if wall.depth[w] > half + 1e-12 * wall.spacing {
-            return;
-        }
+    // Surface samples only (the grid holds nothing else): the first layer (depth <=
+    // spacing/2) or surface particles.
+    grid.for_each_within_trimmed(to, reach, |w| {
         let a = wall.anchor(w);
         let n = wall.normal[w];
         let d0 = grid.image(from - a).dot(n);
@@ -134,16 +189,12 @@ fn first_patch_crossing(
 /// Used to book a moving-wall crossing (`moving_wall_guard.rs`) on a triangle.
 pub(crate) fn nearest_surface_sample(
     wall: &WallSet,
-    grid: &CellGrid,
+    grid: &SurfaceGrid,
     point: DVec3,
     radius: f64,
 ) -> Option<usize> {
-    let half = 0.5 * wall.spacing;
     let mut best: Option<(f64, usize)> = None;
-    grid.for_each_within(&wall.position, point, radius, |w, _, _| {
-        if wall.depth[w] > half + 1e-12 * wall.spacing {
-            return;
-        }
+    grid.for_each_within_trimmed(point, radius, |w| {
         let r2 = grid.image(point - wall.anchor(w)).length_squared();
         if best.is_none_or(|b| r2 < b.0 || (r2 == b.0 && w < b.1)) {
             best = Some((r2, w));
@@ -234,13 +285,13 @@ mod tests {
             slip: crate::Slip::NoSlip,
         };
         let wall = WallSet::from_triangles(&v, &[[0, 1, 2], [0, 2, 3]], dx, 3, model).unwrap();
-        let mut grid = crate::cell_grid::CellGrid::default();
+        let mut grid = super::SurfaceGrid::default();
         grid.rebuild(
+            &wall,
             DVec3::splat(-2.0 * l),
             DVec3::splat(2.0 * l),
             2.6 * dx,
             [false; 3],
-            &wall.position,
         );
         for (p, tri) in [
             (DVec3::new(2.0, -1.0, 0.1), 0),
