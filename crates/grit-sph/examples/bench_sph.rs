@@ -8,11 +8,12 @@
 //!    and 1e6 particles, to show the cost per particle-step stays flat.
 //!
 //! `cargo run --release -p grit-sph --example bench_sph [-- --dx 0.04 --end-time 1.0
-//! --h-over-dx 1.5 --cfl 0.25 --threads 1,2 --max 1000000 --skip-spheric --skip-cube]`
+//! --h-over-dx 1.5 --cfl 0.4 --threads 1,2 --max 1000000 --skip-spheric --skip-cube]`
 //!
 //! `--h-over-dx` sets the smoothing ratio of the SPHERIC-2 scene only (as `h_over_dx` in
 //! `data/cases/sph_spheric2.ron`; at most 1.5, the 3 wall layers' reach); the cube keeps 1.5.
-//! `--cfl` sets the SPHERIC-2 scene's CFL coefficient (as `cfl` there; default 0.25).
+//! `--cfl` sets the SPHERIC-2 scene's CFL coefficient (as `cfl` there; default 0.4, the
+//! regression case's; `--cfl 0.25`, grit-sph's default, reproduces the runs before session 9).
 //!
 //! CPU time is the process's utime + stime from /proc/self/stat (clock ticks of 1/100 s).
 
@@ -262,7 +263,7 @@ fn bench_cube(n_side: usize, steps: usize, threads: usize) {
 
 /// Command-line usage, printed by `--help` and after a bad argument.
 const USAGE: &str = "usage: bench_sph [--dx METRES (0.04)] [--end-time SECONDS (1.0)] \
-[--h-over-dx RATIO in (0, 1.5] (1.5)] [--cfl COEFFICIENT (0.25)] [--threads N[,N...] (1,2)] [--max PARTICLES (1000000)] [--skip-spheric] [--skip-cube]";
+[--h-over-dx RATIO in (0, 1.5] (1.5)] [--cfl COEFFICIENT (0.4)] [--threads N[,N...] (1,2)] [--max PARTICLES (1000000)] [--skip-spheric] [--skip-cube]";
 
 /// The value after `name` parsed as `T` and accepted by `ok`, the default when `name` is
 /// absent, or an error naming the argument and the value.
@@ -322,7 +323,7 @@ fn options(args: &[String]) -> Result<Options, String> {
     // The wall layers hold the kernel support 2h only up to h/dx = WALL_LAYERS / 2.
     let most = WALL_LAYERS as f64 / 2.0;
     let h_over_dx = parsed(args, "--h-over-dx", 1.5, |x: &f64| *x > 0.0 && *x <= most)?;
-    let cfl = parsed(args, "--cfl", 0.25, |x: &f64| x.is_finite() && *x > 0.0)?;
+    let cfl = parsed(args, "--cfl", 0.4, |x: &f64| x.is_finite() && *x > 0.0)?;
     let end_time = parsed(args, "--end-time", 1.0, |x: &f64| x.is_finite() && *x > 0.0)?;
     let max = parsed(args, "--max", 1_000_000usize, |_| true)?;
     let threads = match args.iter().position(|a| a == "--threads") {

@@ -23,9 +23,11 @@
 //!
 //! Smoothing ratio: the optional parameter `h_over_dx` (absent: 1.5, grit-sph's default and the
 //! references' setting; at most 1.5, since the walls are 3 spacings thick). Errors and cost at
-//! 1.5, 1.3 and 1.2 are in docs/PERFORMANCE.md (grit-sph, Speed). The probes advance to every
-//! 2 ms sample exactly (the step is cut short there), which adds 6-9 % steps over the solver's
-//! own step count.
+//! 1.5, 1.3 and 1.2 are in docs/PERFORMANCE.md (grit-sph, Speed). CFL coefficient: the optional
+//! parameter `cfl` (absent: grit-sph's 0.25); the committed file gives 0.4 (errors against the
+//! experiment within 1 % of 0.25's, a 1.5x margin to the 0.6 that goes unstable; same section).
+//! The probes advance to every 2 ms sample exactly (the step is cut short there), which adds
+//! 6-9 % steps over the solver's own step count at CFL 0.25 and about 24 % at 0.4.
 
 use glam::DVec3;
 use grit_sph::*;
@@ -354,7 +356,8 @@ mod tests {
     use super::*;
 
     /// The committed parameter file gives no `h_over_dx`: it must mean grit-sph's default 1.5,
-    /// the h/dx the references of `data/cases/sph_spheric2.reference.ron` were blessed at.
+    /// the h/dx the references of `data/cases/sph_spheric2.reference.ron` were blessed at; its
+    /// CFL coefficient is the one they were measured at.
     #[test]
     fn committed_params_keep_h_over_dx_1_5() {
         let ctx = CaseContext::workspace(true);
@@ -368,7 +371,9 @@ mod tests {
         let default = SphSettings::new(p.spacing, phase, domain).h_over_dx;
         assert_eq!(p.h_over_dx, None);
         assert_eq!(default, 1.5);
-        assert_eq!(p.cfl, None);
+        // The CFL coefficient the references were measured at (session 9 study: 0.6 and 0.8
+        // go unstable before 1 s, so 0.4 keeps a 1.5x margin).
+        assert_eq!(p.cfl, Some(0.4));
     }
 
     /// An h/dx whose support 2h reaches past the 3 wall layers is refused with the value named,
