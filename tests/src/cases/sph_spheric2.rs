@@ -26,8 +26,11 @@
 //! 1.5, 1.3 and 1.2 are in docs/PERFORMANCE.md (grit-sph, Speed). CFL coefficient: the optional
 //! parameter `cfl` (absent: grit-sph's 0.25); the committed file gives 0.4 (errors against the
 //! experiment within 1 % of 0.25's, a 1.5x margin to the 0.6 that goes unstable; same section).
-//! The probes advance to every 2 ms sample exactly (the step is cut short there), which adds
-//! 6-9 % steps over the solver's own step count at CFL 0.25 and about 24 % at 0.4.
+//! The probes read the first step end at or after every 2 ms sample time, at that step's time
+//! (the RMS errors interpolate the simulated series at the experiment's times; arrivals are
+//! linear crossings, the peak the largest sample), so the solver's own steps are not cut short
+//! (cutting them at every sample, as before session 9, added 6-9 % steps at CFL 0.25 and 21 % at
+//! 0.4).
 
 use glam::DVec3;
 use grit_sph::*;
@@ -317,14 +320,19 @@ pub(crate) fn run_spheric2(ctx: &CaseContext, p: Params) -> Result<Vec<Observabl
             let order = solver.locality_order(&fluid);
             fluid.permute(&order);
         }
-        let max_dt = (next - fluid.time).max(1e-9);
+        // Only the end time cuts a step: the probes read the first step end at or after each
+        // sample time, at its own time (the errors interpolate the series at the experiment's
+        // times), so the solver takes its own steps.
+        let max_dt = (t_end - fluid.time).max(1e-9);
         solver
             .step_adaptive(&mut fluid, &mut walls, None, max_dt)
             .map_err(|e| e.to_string())?;
         steps += 1;
         if fluid.time >= next - 1e-12 {
             sample(&mut solver, &fluid, &walls);
-            next += p.sample_interval;
+            while next <= fluid.time + 1e-12 {
+                next += p.sample_interval;
+            }
         }
     }
     let (pk, pk_t) = peak(&s_p1, t_end);
