@@ -23,6 +23,9 @@ pub struct CellGrid {
     /// visits (occupancy dilated by two cells per axis), so queries from empty regions (dry
     /// wall particles, fluid far from a wall) return at once.
     near: Vec<bool>,
+    /// Number of rebuilds of this grid (`wall_lists.rs` keeps lists of its slots while it
+    /// is unchanged).
+    generation: u64,
 }
 
 /// `x.floor() as i64` without the libm call (`floor` is a function call on baseline x86-64,
@@ -105,6 +108,22 @@ impl CellGrid {
         self.sorted_pos
             .extend(self.sorted.iter().map(|&i| positions[i as usize]));
         self.dilate_occupancy();
+        self.generation += 1;
+    }
+
+    /// Number of rebuilds so far (a grid rebuilt from the same positions counts again).
+    pub(crate) fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// Whether any axis is periodic.
+    pub(crate) fn is_periodic(&self) -> bool {
+        self.periodic.iter().any(|p| *p)
+    }
+
+    /// The bounds the grid was built with, `(min, min + (max - min))`, m.
+    pub(crate) fn bounds(&self) -> (DVec3, DVec3) {
+        (self.min, self.min + self.length)
     }
 
     /// Fills `near`: occupancy dilated by +-2 cells along each axis (wrapping on periodic axes).

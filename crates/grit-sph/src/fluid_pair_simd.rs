@@ -83,7 +83,7 @@ impl Candidates {
 
     /// Makes room for `extra` more entries after the list.
     #[inline]
-    fn reserve(&mut self, extra: usize) {
+    pub(crate) fn reserve(&mut self, extra: usize) {
         let need = self.n + extra;
         if self.slot.len() < need {
             let len = need.max(2 * self.slot.len()).max(64);
@@ -117,7 +117,7 @@ impl Candidates {
 
     /// Fills `index` from `order` (slot to particle) and drops, keeping the order, the
     /// candidates that `blocked(j, d)` rejects.
-    fn finish(&mut self, order: &[u32], blocked: &mut impl FnMut(usize, DVec3) -> bool) {
+    pub(crate) fn finish(&mut self, order: &[u32], blocked: &mut impl FnMut(usize, DVec3) -> bool) {
         let mut w = 0;
         for c in 0..self.n {
             let j = order[self.slot[c] as usize];

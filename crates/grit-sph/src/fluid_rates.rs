@@ -88,6 +88,8 @@ pub(crate) struct PairContext<'a> {
     pub single_phase: bool,
     pub walls: &'a [WallSet],
     pub wall_grids: &'a [CellGrid],
+    /// Verlet lists of each fluid particle's wall candidates (`wall_lists.rs`).
+    pub wall_lists: &'a crate::wall_lists::WallLists,
     /// Thin-wall occlusion lists (`wall_occlusion.rs`).
     pub occlusion: &'a crate::wall_occlusion::Occlusion,
 }

@@ -70,6 +70,7 @@ pub mod time_step;
 pub mod viscous_stress;
 pub mod wall;
 mod wall_guard;
+mod wall_lists;
 mod wall_occlusion;
 pub mod wendland;
 

@@ -15,7 +15,7 @@
 //! keep their bits; the wall-force phase no longer queries the fluid grid at all.
 
 use crate::cell_grid::CellGrid;
-use crate::fluid_pair_simd::{Candidates, FluidSimd};
+use crate::fluid_pair_simd::{Avx2, Candidates, FluidSimd};
 use crate::fluid_rates::{PairContext, Rates};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -78,6 +78,8 @@ pub(crate) struct ChunkOut {
     wall: Vec<WallShare>,
     /// One particle's fluid candidates (the AVX2 path's buffer).
     candidates: Candidates,
+    /// One particle's wall candidates in one wall set.
+    wall_candidates: Candidates,
 }
 
 /// Scratch memory of the pass: one [`ChunkOut`] per chunk, and one accumulator (one entry
@@ -117,6 +119,7 @@ impl ChunkOut {
         let grid: &CellGrid = ctx.grid;
         let order = grid.cell_order();
         let support = ctx.kernel.support();
+        let avx2 = Avx2::detect();
         for k in first..end {
             let i = order[k] as usize;
             let mut out = Rates::default();
@@ -145,21 +148,25 @@ impl ChunkOut {
                 });
             }
             for (s, (wall, wgrid)) in ctx.walls.iter().zip(ctx.wall_grids).enumerate() {
-                wgrid.for_each_within(&wall.position, xi, support, |w, d, r2| {
-                    if r2 > 0.0 {
-                        let r = ctx.wall_pair(i, wall, w, d, r2);
-                        out.acceleration += r.acceleration;
-                        out.density_rate += r.density_rate;
-                        out.energy_rate += r.energy_rate;
-                        if r.acceleration != DVec3::ZERO {
-                            self.wall.push(WallShare {
-                                force: r.acceleration * ctx.mass[i],
-                                set: s as u32,
-                                particle: w as u32,
-                            });
-                        }
+                // The grid query's candidates (r2 > 0), from the particle's Verlet list.
+                let cand = &mut self.wall_candidates;
+                ctx.wall_lists
+                    .collect(s, i, avx2, wgrid, xi, support, cand, |_, _| false);
+                for c in 0..cand.len() {
+                    let w = cand.index[c] as usize;
+                    let d = DVec3::new(cand.dx[c], cand.dy[c], cand.dz[c]);
+                    let r = ctx.wall_pair(i, wall, w, d, cand.r2[c]);
+                    out.acceleration += r.acceleration;
+                    out.density_rate += r.density_rate;
+                    out.energy_rate += r.energy_rate;
+                    if r.acceleration != DVec3::ZERO {
+                        self.wall.push(WallShare {
+                            force: r.acceleration * ctx.mass[i],
+                            set: s as u32,
+                            particle: w as u32,
+                        });
                     }
-                });
+                }
             }
             self.own.push(out);
         }

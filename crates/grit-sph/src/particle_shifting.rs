@@ -19,7 +19,7 @@ use crate::cell_grid::CellGrid;
 use crate::fluid::Fluid;
 use crate::settings::{Domain, ParticleShifting};
 use crate::wall::{WallModel, WallSet};
-use crate::wall_guard::{SurfaceGrid, first_crossing};
+use crate::wall_guard::{Samples, SurfaceGrid, first_crossing};
 use crate::wall_occlusion::Occlusion;
 use crate::wendland::WendlandC2;
 use glam::DVec3;
@@ -138,7 +138,7 @@ pub(crate) fn apply(
             let blocked = walls
                 .iter()
                 .zip(surface_grids)
-                .any(|(w, g)| first_crossing(w, g, from, to, radius).is_some());
+                .any(|(w, g)| first_crossing(w, Samples::grid(g), from, to, radius).is_some());
             if blocked || !dr.is_finite() {
                 DVec3::ZERO
             } else {

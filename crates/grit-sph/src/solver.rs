@@ -17,7 +17,7 @@ use crate::moving_wall_guard::first_moving_crossing;
 use crate::settings::{DensityMethod, Domain, SphSettings};
 use crate::time_step::{TimeStepLimits, max_acceleration};
 use crate::wall::{WallModel, WallSet};
-use crate::wall_guard::{SurfaceGrid, first_crossing, nearest_surface_sample};
+use crate::wall_guard::{Samples, SurfaceGrid, first_crossing, nearest_surface_sample};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -120,6 +120,8 @@ pub struct SphSolver {
     /// Per wall set: its surface samples in a grid with the cells of `wall_grids` (the
     /// no-penetration guard's queries, `wall_guard.rs`).
     surface_grids: Vec<SurfaceGrid>,
+    /// Verlet lists of the wall particles near each fluid particle (`wall_lists.rs`).
+    wall_lists: crate::wall_lists::WallLists,
     /// Pair-loop data in the fluid grid's cell order.
     packed: Vec<PairData>,
     occlusion: crate::wall_occlusion::Occlusion,
@@ -231,6 +233,7 @@ impl SphSolver {
             last_interactions: 0,
             wall_grid_source: Vec::new(),
             surface_grids: Vec::new(),
+            wall_lists: Default::default(),
             packed: Vec::new(),
             occlusion: Default::default(),
             pair_scratch: Default::default(),
@@ -468,6 +471,14 @@ impl SphSolver {
             d.min,
             d.max,
         );
+        let positions: Vec<&[DVec3]> = walls.iter().map(|w| &w.position[..]).collect();
+        self.wall_lists.refresh(
+            &positions,
+            &self.wall_grids,
+            &fluid.position,
+            &fluid.id,
+            self.kernel.support(),
+        );
         let t1 = Instant::now();
         t.neighbours = (t1 - t0).as_secs_f64();
         let g = self.settings.gravity;
@@ -621,6 +632,7 @@ impl SphSolver {
             single_phase: self.consts.len() == 1,
             walls,
             wall_grids: &self.wall_grids,
+            wall_lists: &self.wall_lists,
             occlusion: &self.occlusion,
         }
     }
@@ -704,7 +716,9 @@ impl SphSolver {
                         (c.position, c.normal, c.wall_velocity, k)
                     })
                 } else {
-                    first_crossing(wall, surface, from, to, radius)
+                    let list = Some((grid, &self.wall_lists, s, i, fluid.id[i]));
+                    let samples = Samples { surface, list };
+                    first_crossing(wall, samples, from, to, radius)
                         .map(|c| (c.point, c.normal, DVec3::ZERO, Some(c.sample)))
                 };
                 if let Some((p, nrm, vw, sample)) = hit {

@@ -26,6 +26,7 @@
 
 use crate::cell_grid::CellGrid;
 use crate::wall::WallSet;
+use crate::wall_lists::WallLists;
 use glam::DVec3;
 
 /// The surface samples of one wall set (depth within half a spacing of the surface: the only
@@ -79,6 +80,49 @@ impl SurfaceGrid {
     }
 }
 
+/// Where the guard finds one fluid particle's surface samples of one wall set: the set's
+/// surface grid, or the particle's Verlet list of the set's full grid (`wall_lists.rs`) where
+/// that list covers the query. Both visit the samples within the radius in the full grid's
+/// order with the same distance test, so the guard's result is the same either way.
+#[derive(Clone, Copy)]
+pub(crate) struct Samples<'a> {
+    /// The set's surface samples.
+    pub surface: &'a SurfaceGrid,
+    /// The set's full wall grid, the lists, the set and the fluid particle's index and id.
+    pub list: Option<(&'a CellGrid, &'a WallLists, usize, usize, u64)>,
+}
+
+impl<'a> Samples<'a> {
+    /// The surface grid alone.
+    pub(crate) fn grid(surface: &'a SurfaceGrid) -> Self {
+        Self {
+            surface,
+            list: None,
+        }
+    }
+
+    /// Calls `f(w)` for every surface sample w of `wall` within `radius` (m) of `q` (m), in
+    /// the full grid's order.
+    #[inline]
+    fn for_each_within(&self, wall: &WallSet, q: DVec3, radius: f64, mut f: impl FnMut(usize)) {
+        if let Some((full, lists, s, i, id)) = self.list
+            && let Some(slots) = lists.covering(s, i, id, full, q, radius)
+        {
+            // The grid query's test: `d = (q + 0) - x_w` (no periodic axis), `|d|^2 < r^2`.
+            let (pos, order) = (full.sorted_positions(), full.cell_order());
+            let (qs, r2max) = (q + DVec3::ZERO, radius * radius);
+            for &k in slots {
+                let w = order[k as usize] as usize;
+                if is_surface(wall, w) && (qs - pos[k as usize]).length_squared() < r2max {
+                    f(w);
+                }
+            }
+            return;
+        }
+        self.surface.for_each_within_trimmed(q, radius, f);
+    }
+}
+
 /// Whether wall particle `w` is a surface sample (within half a spacing of the surface).
 #[inline]
 fn is_surface(wall: &WallSet, w: usize) -> bool {
@@ -103,7 +147,7 @@ pub(crate) struct Crossing {
 /// edge, see the module doc), the particle is put back at `from` instead.
 pub(crate) fn first_crossing(
     wall: &WallSet,
-    grid: &SurfaceGrid,
+    grid: Samples<'_>,
     from: DVec3,
     to: DVec3,
     radius: f64,
@@ -149,7 +193,7 @@ fn on_patch(wall: &WallSet, w: usize, lateral: DVec3, n: DVec3) -> bool {
 /// patch normal and the sample index.
 fn first_patch_crossing(
     wall: &WallSet,
-    grid: &SurfaceGrid,
+    grid: Samples<'_>,
     from: DVec3,
     to: DVec3,
     radius: f64,
@@ -166,15 +210,15 @@ fn first_patch_crossing(
     let reach = (patch + half + (to - from).length() + 0.1 * wall.spacing).min(radius);
     // Surface samples only (the grid holds nothing else): the first layer (depth <=
     // spacing/2) or surface particles.
-    grid.for_each_within_trimmed(to, reach, |w| {
+    grid.for_each_within(wall, to, reach, |w| {
         let a = wall.anchor(w);
         let n = wall.normal[w];
-        let d0 = grid.image(from - a).dot(n);
+        let d0 = grid.surface.image(from - a).dot(n);
         let step = to - from;
         let d1 = d0 + step.dot(n);
         if d0 >= 0.0 && d1 < 0.0 {
             let t = d0 / (d0 - d1);
-            let c = grid.image(from - a) + step * t;
+            let c = grid.surface.image(from - a) + step * t;
             let lateral = c - n * c.dot(n);
             if best.is_none_or(|b| t < b.0) && on_patch(wall, w, lateral, n) {
                 best = Some((t, from + step * t, n, w));
@@ -205,6 +249,7 @@ pub(crate) fn nearest_surface_sample(
 
 #[cfg(test)]
 mod tests {
+    use super::{Samples, first_crossing};
     use crate::{Domain, Fluid, FluidPhase, SphSettings, SphSolver};
     use crate::{WallModel, WallSet};
     use glam::DVec3;
@@ -271,6 +316,77 @@ mod tests {
     }
 
     /// The nearest surface sample of a two-triangle plane lies on the triangle under the point.
+    #[test]
+    fn the_verlet_list_path_gives_the_surface_grids_crossings() {
+        // Drifts from inside a box tank (three layers) towards and through its walls and
+        // corners: the guard reading the particles' Verlet lists (`wall_lists.rs`) must give
+        // the crossings of the surface-grid query exactly (point, normal and sample).
+        use crate::cell_grid::CellGrid;
+        use crate::wall_lists::WallLists;
+        let dx = 0.02;
+        let support = 3.0 * dx;
+        let model = WallModel::Adami {
+            slip: crate::Slip::FreeSlip,
+        };
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(0.3, 0.2, 0.2));
+        let wall = WallSet::box_tank(lo, hi, dx, 3, false, [false; 3], model).unwrap();
+        let (glo, ghi) = (lo - 4.0 * dx, hi + 4.0 * dx);
+        let mut full = CellGrid::default();
+        full.rebuild(glo, ghi, support, [false; 3], &wall.position);
+        let mut surface = super::SurfaceGrid::default();
+        surface.rebuild(&wall, glo, ghi, support, [false; 3]);
+        let mut s = 11u64;
+        let mut rnd = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // Points near the walls (within two spacings of a face), inside the tank.
+        let from: Vec<DVec3> = (0..400)
+            .map(|_| {
+                let mut p = DVec3::new(rnd() * 0.3, rnd() * 0.2, rnd() * 0.2);
+                let a = (rnd() * 3.0) as usize % 3;
+                p[a] = if rnd() < 0.5 {
+                    rnd() * 2.0 * dx
+                } else {
+                    hi[a] - rnd() * 2.0 * dx
+                };
+                p
+            })
+            .collect();
+        let id: Vec<u64> = (0..from.len() as u64).collect();
+        let mut lists = WallLists::default();
+        // The grid is new to the lists on the first refresh; the second builds them.
+        for _ in 0..2 {
+            lists.refresh(
+                &[&wall.position],
+                std::slice::from_ref(&full),
+                &from,
+                &id,
+                support,
+            );
+        }
+        let (mut crossed, mut listed) = (0, 0);
+        for (i, x) in from.iter().enumerate() {
+            for _ in 0..4 {
+                let step = DVec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * (1.6 * dx);
+                let to = *x + step;
+                let a = first_crossing(&wall, Samples::grid(&surface), *x, to, support);
+                let with_list = Samples {
+                    surface: &surface,
+                    list: Some((&full, &lists, 0, i, id[i])),
+                };
+                let b = first_crossing(&wall, with_list, *x, to, support);
+                assert_eq!(a, b, "particle {i} from {x} to {to}");
+                crossed += usize::from(a.is_some());
+                listed += usize::from(lists.covering(0, i, id[i], &full, to, dx).is_some());
+            }
+        }
+        assert!(crossed > 100, "drifts that cross: {crossed}");
+        assert!(listed > 1000, "queries the lists served: {listed}");
+    }
+
     #[test]
     fn nearest_sample_is_on_the_triangle_below() {
         let dx = 1e-3;
