@@ -434,12 +434,13 @@ impl CellGrid {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// Pseudo-random numbers in [0, 1) from a 64-bit linear congruential generator (Knuth's
-    /// MMIX constants) seeded with `seed`: the same sequence on every machine.
-    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    /// MMIX constants) seeded with `seed`: the same sequence on every machine (also for the
+    /// other grid tests of the crate).
+    pub(crate) fn uniform(seed: u64) -> impl FnMut() -> f64 {
         let mut s = seed;
         move || {
             s = s

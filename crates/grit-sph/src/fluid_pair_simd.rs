@@ -291,17 +291,7 @@ impl FluidSimd {
         first: usize,
         cand: &mut Candidates,
     ) {
-        cand.clear();
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2 {
-            // SAFETY: `avx2` is true only when `plan` found AVX and AVX2 on this CPU.
-            unsafe { avx2::collect(grid, q, radius, first, cand) };
-            return;
-        }
-        let (pos, r2max) = (grid.sorted_positions(), radius * radius);
-        grid.for_each_range_from(q, radius, first, |qs, s, e| {
-            scalar_scan(pos, qs, s, e, r2max, cand);
-        });
+        scan(self.avx2.then_some(Avx2(())), grid, q, radius, first, cand);
     }
 
     /// Evaluates the candidates `cand` of fluid particle i (its data `me`, phase constants
@@ -348,22 +338,32 @@ pub(crate) fn collect_candidates(
     cand: &mut Candidates,
     mut blocked: impl FnMut(usize, DVec3) -> bool,
 ) {
+    scan(avx2, grid, q, radius, first, cand);
+    cand.finish(grid.cell_order(), &mut blocked);
+}
+
+/// The distance tests of [`collect_candidates`] (`cand` emptied first; `index` not filled).
+fn scan(
+    avx2: Option<Avx2>,
+    grid: &CellGrid,
+    q: DVec3,
+    radius: f64,
+    first: usize,
+    cand: &mut Candidates,
+) {
     cand.clear();
-    let r2max = radius * radius;
     #[cfg(target_arch = "x86_64")]
     if avx2.is_some() {
         // SAFETY: an `Avx2` token exists only where `Avx2::detect` found AVX and AVX2.
         unsafe { avx2::collect(grid, q, radius, first, cand) };
-        cand.finish(grid.cell_order(), &mut blocked);
         return;
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = avx2;
-    let pos = grid.sorted_positions();
+    let (pos, r2max) = (grid.sorted_positions(), radius * radius);
     grid.for_each_range_from(q, radius, first, |qs, s, e| {
         scalar_scan(pos, qs, s, e, r2max, cand);
     });
-    cand.finish(grid.cell_order(), &mut blocked);
 }
 
 /// The scalar candidate test of `CellGrid::visit` and `ChunkOut::fill` on slots `s..e` of the

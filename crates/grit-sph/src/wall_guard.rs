@@ -335,13 +335,7 @@ mod tests {
         full.rebuild(glo, ghi, support, [false; 3], &wall.position);
         let mut surface = super::SurfaceGrid::default();
         surface.rebuild(&wall, glo, ghi, support, [false; 3]);
-        let mut s = 11u64;
-        let mut rnd = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::cell_grid::tests::uniform(11);
         // Points near the walls (within two spacings of a face), inside the tank.
         let from: Vec<DVec3> = (0..400)
             .map(|_| {

@@ -193,16 +193,7 @@ impl WallLists {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn uniform(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed;
-        move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::cell_grid::tests::uniform;
 
     /// The candidates as `collect_candidates` gives them: (slot, index, d bits, r2 bits).
     fn listed(c: &Candidates) -> Vec<(u32, u32, [u64; 3], u64)> {
@@ -304,20 +295,10 @@ mod tests {
         assert!(usable(&mut lists, &grid));
         let mut periodic = CellGrid::default();
         periodic.rebuild(lo, hi, 0.03, [true, false, false], &wall);
-        lists.refresh(
-            &[&wall],
-            std::slice::from_ref(&periodic),
-            &fluid,
-            &[0],
-            0.03,
-        );
-        lists.refresh(
-            &[&wall],
-            std::slice::from_ref(&periodic),
-            &fluid,
-            &[0],
-            0.03,
-        );
+        for _ in 0..2 {
+            let grids = std::slice::from_ref(&periodic);
+            lists.refresh(&[&wall], grids, &fluid, &[0], 0.03);
+        }
         assert!(!lists.sets[0].usable, "periodic axes keep the grid walk");
     }
 }
