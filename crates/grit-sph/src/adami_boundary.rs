@@ -45,6 +45,7 @@ use crate::eos::ResolvedEos;
 use crate::phase::FluidPhase;
 use crate::wall::{Slip, WallSet};
 use crate::wall_occlusion::Occlusion;
+use crate::wall_state_simd::{RangeList, WallSimd};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -78,8 +79,180 @@ pub fn wet_fraction(s_fluid: f64, s_wall: f64) -> f64 {
     (4.0 * r - 1.0).clamp(MIN_WET_FRACTION, 1.0)
 }
 
+/// Kernel-weighted sums of the wet-side fluid around one wall particle (Adami's eqs. 22-28
+/// before the division): `sw = sum W` (1/m^3), `sp = sum p_f W` (Pa/m^3), `srr = sum (x_w -
+/// x_f) rho_f W` (kg/m^5, as a vector), `sv = sum v_f W` (m/s/m^3), and the phase of the
+/// nearest wet-side fluid particle (`best_r2`, m^2, with strict `<` in visit order).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WetSums {
+    /// `sum W`, 1/m^3.
+    pub sw: f64,
+    /// `sum p_f W`, Pa/m^3.
+    pub sp: f64,
+    /// `sum d rho_f W` with `d = x_w - x_f`, kg/m^5.
+    pub srr: DVec3,
+    /// `sum v_f W`, m/(s m^3).
+    pub sv: DVec3,
+    /// Squared distance of the nearest contributing particle so far, m^2.
+    pub best_r2: f64,
+    /// Phase of that particle.
+    pub best_phase: u8,
+}
+
+impl Default for WetSums {
+    fn default() -> Self {
+        Self {
+            sw: 0.0,
+            sp: 0.0,
+            srr: DVec3::ZERO,
+            sv: DVec3::ZERO,
+            best_r2: f64::INFINITY,
+            best_phase: 0,
+        }
+    }
+}
+
+impl WetSums {
+    /// Adds fluid particle `f` at `d = x_w - x_f` (m), `r2 = |d|^2` (m^2): the scalar terms
+    /// every path adds, in this order.
+    #[inline(always)]
+    pub(crate) fn add(
+        &mut self,
+        kernel: &WendlandC2,
+        fluid: &FluidView<'_>,
+        f: usize,
+        d: DVec3,
+        r2: f64,
+    ) {
+        let wgt = kernel.value(r2.sqrt());
+        self.sw += wgt;
+        self.sp += fluid.pressure[f] * wgt;
+        self.srr += d * (fluid.density[f] * wgt);
+        self.sv += fluid.velocity[f] * wgt;
+        if r2 < self.best_r2 {
+            self.best_r2 = r2;
+            self.best_phase = fluid.phase[f];
+        }
+    }
+}
+
+/// Wet side of wall particle `w` (unit normal `n`, depth `depth` in m): fluid particle `f` at
+/// `d = x_w - x_f` (m) lies in front of the particle's surface point (`x_f - anchor = -d - n
+/// depth`) and is not seen through another face of a thin wall.
+#[inline(always)]
+pub(crate) fn wet(occlusion: &Occlusion, f: usize, d: DVec3, n: DVec3, depth: f64) -> bool {
+    -d.dot(n) - depth > 0.0 && !occlusion.blocks_wall(f, -d, n, depth)
+}
+
+/// The reference gather of [`WetSums`] for the wall particle at `xw` (normal `n`, depth in
+/// m): `for_each_within` over the fluid grid, the wet-side test per particle.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn wet_sums_scalar(
+    fluid: &FluidView<'_>,
+    grid: &CellGrid,
+    kernel: &WendlandC2,
+    occlusion: &Occlusion,
+    xw: DVec3,
+    n: DVec3,
+    depth: f64,
+) -> WetSums {
+    let mut s = WetSums::default();
+    grid.for_each_within(fluid.position, xw, kernel.support(), |f, d, r2| {
+        if wet(occlusion, f, d, n, depth) {
+            s.add(kernel, fluid, f, d, r2);
+        }
+    });
+    s
+}
+
+/// The boundary Shepard sums `S_b` of the wet fraction (dimensionless, one per wall particle,
+/// computed when first needed) of one wall set, kept while the set's geometry (positions,
+/// normals, depths, volumes, spacing) and the kernel support keep their bits: for fixed walls
+/// `S_b` is the same every step, so only moving walls recompute it. A value is exactly the
+/// one the gather would give again (the same inputs, the same wall grid: the solver rebuilds
+/// a wall grid only when the positions change).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct WallSumCache {
+    /// Geometry the values belong to: positions (m), normals, depths (m), volumes (m^3).
+    position: Vec<DVec3>,
+    normal: Vec<DVec3>,
+    depth: Vec<f64>,
+    volume: Vec<f64>,
+    /// Wall spacing and kernel support the values belong to (bits), m.
+    spacing: u64,
+    support: u64,
+    /// `S_b` per wall particle, `None` until computed.
+    value: Vec<Option<f64>>,
+}
+
+/// Whether two slices of f64 have the same length and bits.
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+/// Whether two slices of vectors have the same length and bits.
+fn same_bits3(a: &[DVec3], b: &[DVec3]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| {
+            x.x.to_bits() == y.x.to_bits()
+                && x.y.to_bits() == y.y.to_bits()
+                && x.z.to_bits() == y.z.to_bits()
+        })
+}
+
+impl WallSumCache {
+    /// Keeps the values if `wall`'s geometry and `support` (m) are those they belong to;
+    /// otherwise forgets them and records the new geometry.
+    fn validate(&mut self, wall: &WallSet, support: f64) {
+        let same = self.spacing == wall.spacing.to_bits()
+            && self.support == support.to_bits()
+            && self.value.len() == wall.len()
+            && same_bits3(&self.position, &wall.position)
+            && same_bits3(&self.normal, &wall.normal)
+            && same_bits(&self.depth, &wall.depth)
+            && same_bits(&self.volume, &wall.volume);
+        if same {
+            return;
+        }
+        self.position.clone_from(&wall.position);
+        self.normal.clone_from(&wall.normal);
+        self.depth.clone_from(&wall.depth);
+        self.volume.clone_from(&wall.volume);
+        self.spacing = wall.spacing.to_bits();
+        self.support = support.to_bits();
+        self.value.clear();
+        self.value.resize(wall.len(), None);
+    }
+}
+
+/// The reference gather of the fluid Shepard sum `S_f = sum_f m_f / rho_f W(x_m - x_f)` of
+/// the wet fraction at `xm` (m), over the fluid on the wet side of the wall particle at `xw`
+/// (normal `n`, depth in m; relative to x_w: `x_f - x_w = (x_m - x_w) - d_m`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fluid_sum_scalar(
+    fluid: &FluidView<'_>,
+    grid: &CellGrid,
+    kernel: &WendlandC2,
+    occlusion: &Occlusion,
+    xw: DVec3,
+    xm: DVec3,
+    n: DVec3,
+    depth: f64,
+) -> f64 {
+    let mut s_fluid = 0.0;
+    grid.for_each_within(fluid.position, xm, kernel.support(), |f, dm, r2| {
+        let d = dm - (xm - xw);
+        if wet(occlusion, f, d, n, depth) {
+            s_fluid += fluid.mass[f] / fluid.density[f] * kernel.value(r2.sqrt());
+        }
+    });
+    s_fluid
+}
+
 /// Updates `pressure`, `density`, `ghost_velocity` and `ghost_phase` of an Adami wall set;
-/// `wall_grid` is the cell grid over the set's own positions.
+/// `wall_grid` is the cell grid over the set's own positions. The wet-side sums run through
+/// the AVX2 path of `wall_state_simd.rs` where the CPU has AVX2 (bit-identical results).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn extrapolate_wall_state(
     wall: &mut WallSet,
     wall_grid: &CellGrid,
@@ -91,10 +264,45 @@ pub(crate) fn extrapolate_wall_state(
     eos: &[ResolvedEos],
     phases: &[FluidPhase],
     occlusion: &Occlusion,
+    cache: &mut WallSumCache,
+) {
+    let simd = WallSimd::plan(kernel, occlusion, fluid.position.len());
+    extrapolate_with(
+        wall,
+        wall_grid,
+        slip,
+        fluid,
+        grid,
+        kernel,
+        gravity,
+        eos,
+        phases,
+        occlusion,
+        cache,
+        simd.as_ref(),
+    );
+}
+
+/// [`extrapolate_wall_state`] with the wet-side sums from `simd`'s candidate path (`None`:
+/// the reference gather [`wet_sums_scalar`] for every particle).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn extrapolate_with(
+    wall: &mut WallSet,
+    wall_grid: &CellGrid,
+    slip: Slip,
+    fluid: &FluidView<'_>,
+    grid: &CellGrid,
+    kernel: &WendlandC2,
+    gravity: DVec3,
+    eos: &[ResolvedEos],
+    phases: &[FluidPhase],
+    occlusion: &Occlusion,
+    cache: &mut WallSumCache,
+    simd: Option<&WallSimd>,
 ) {
     let support = kernel.support();
+    cache.validate(wall, support);
     let spacing = wall.spacing;
-    let n = wall.len();
     let (pos, nrm, depth, vel, acc, vol) = (
         &wall.position,
         &wall.normal,
@@ -103,80 +311,80 @@ pub(crate) fn extrapolate_wall_state(
         &wall.acceleration,
         &wall.volume,
     );
-    let results: Vec<(f64, f64, DVec3, u8)> = (0..n)
-        .into_par_iter()
+    wall.pressure
+        .par_iter_mut()
+        .zip(wall.density.par_iter_mut())
+        .zip(wall.ghost_velocity.par_iter_mut())
+        .zip(wall.ghost_phase.par_iter_mut())
+        .zip(cache.value.par_iter_mut())
+        .enumerate()
         .with_min_len(256)
-        .map(|w| {
-            let xw = pos[w];
-            let (mut sw, mut sp, mut sv) = (0.0, 0.0, DVec3::ZERO);
-            let mut srr = DVec3::ZERO;
-            let (mut best_r2, mut best_phase) = (f64::INFINITY, 0u8);
-            // Wet side: the fluid particle lies in front of this particle's surface point
-            // (x_f - anchor = -d - n depth); thin walls: fluid seen through another face does
-            // not count.
-            let wet = |f: usize, d: DVec3| {
-                -d.dot(nrm[w]) - depth[w] > 0.0 && !occlusion.blocks_wall(f, -d, nrm[w], depth[w])
-            };
-            grid.for_each_within(fluid.position, xw, support, |f, d, r2| {
-                if !wet(f, d) {
+        .for_each_init(
+            RangeList::default,
+            |list, (w, ((((p_out, rho_out), g_out), ph_out), slot))| {
+                let (xw, nw, dw) = (pos[w], nrm[w], depth[w]);
+                let sums = match simd {
+                    Some(s) => {
+                        s.wet_sums(fluid, grid, kernel, occlusion, &pos[w], &nrm[w], dw, list)
+                    }
+                    None => wet_sums_scalar(fluid, grid, kernel, occlusion, xw, nw, dw),
+                };
+                let WetSums {
+                    sw,
+                    sp,
+                    srr,
+                    sv,
+                    best_phase,
+                    ..
+                } = sums;
+                if sw <= 0.0 {
+                    *p_out = 0.0;
+                    *rho_out = phases[0].rest_density;
+                    *g_out = vel[w];
+                    *ph_out = 0;
                     return;
                 }
-                let wgt = kernel.value(r2.sqrt());
-                sw += wgt;
-                sp += fluid.pressure[f] * wgt;
-                srr += d * (fluid.density[f] * wgt);
-                sv += fluid.velocity[f] * wgt;
-                if r2 < best_r2 {
-                    best_r2 = r2;
-                    best_phase = fluid.phase[f];
+                let ph = best_phase as usize;
+                let hydro = (gravity - acc[w]).dot(srr);
+                // Only a particle above its fluid (negative hydrostatic term) can stand beside air
+                // over a free surface; below or level with it Adami's state is kept (and the two
+                // Shepard sums of the wet fraction are not needed).
+                let phi = if hydro < 0.0 {
+                    // Wet fraction beside the surface point. The wet-side test is the one of this
+                    // particle (relative to x_w: x_f - x_w = (x_m - x_w) - d_m).
+                    let xm = xw + (dw + 0.5 * spacing) * nw;
+                    let s_fluid = match simd {
+                        Some(s) => s.fluid_sum(
+                            fluid, grid, kernel, occlusion, &pos[w], xm, &nrm[w], dw, list,
+                        ),
+                        None => fluid_sum_scalar(fluid, grid, kernel, occlusion, xw, xm, nw, dw),
+                    };
+                    // The boundary sum: geometry only, cached (see `WallSumCache`).
+                    let s_wall = *slot.get_or_insert_with(|| {
+                        let mut s_wall = 0.0;
+                        wall_grid.for_each_within(pos, xm, support, |b, _, r2| {
+                            s_wall += vol[b] * kernel.value(r2.sqrt());
+                        });
+                        s_wall
+                    });
+                    wet_fraction(s_fluid, s_wall)
+                } else {
+                    1.0
+                };
+                let mut p = (sp + hydro) / sw;
+                if let Some(floor) = phases[ph].pressure_floor {
+                    p = p.max(floor);
                 }
-            });
-            if sw <= 0.0 {
-                let rho0 = phases[0].rest_density;
-                return (0.0, rho0, vel[w], 0u8);
-            }
-            let ph = best_phase as usize;
-            let hydro = (gravity - acc[w]).dot(srr);
-            // Only a particle above its fluid (negative hydrostatic term) can stand beside air
-            // over a free surface; below or level with it Adami's state is kept (and the two
-            // Shepard sums of the wet fraction are not needed).
-            let phi = if hydro < 0.0 {
-                // Wet fraction beside the surface point. The wet-side test is the one of this
-                // particle (relative to x_w: x_f - x_w = (x_m - x_w) - d_m).
-                let xm = xw + (depth[w] + 0.5 * spacing) * nrm[w];
-                let mut s_fluid = 0.0;
-                grid.for_each_within(fluid.position, xm, support, |f, dm, r2| {
-                    let d = dm - (xm - xw);
-                    if wet(f, d) {
-                        s_fluid += fluid.mass[f] / fluid.density[f] * kernel.value(r2.sqrt());
-                    }
-                });
-                let mut s_wall = 0.0;
-                wall_grid.for_each_within(pos, xm, support, |b, _, r2| {
-                    s_wall += vol[b] * kernel.value(r2.sqrt());
-                });
-                wet_fraction(s_fluid, s_wall)
-            } else {
-                1.0
-            };
-            let mut p = (sp + hydro) / sw;
-            if let Some(floor) = phases[ph].pressure_floor {
-                p = p.max(floor);
-            }
-            let rho = eos[ph].density(p);
-            let ghost = match slip {
-                Slip::NoSlip => 2.0 * vel[w] - sv / sw,
-                Slip::FreeSlip => vel[w],
-            };
-            (phi * phi * p, phi * rho, ghost, best_phase)
-        })
-        .collect();
-    for (w, (p, rho, g, ph)) in results.into_iter().enumerate() {
-        wall.pressure[w] = p;
-        wall.density[w] = rho;
-        wall.ghost_velocity[w] = g;
-        wall.ghost_phase[w] = ph;
-    }
+                let rho = eos[ph].density(p);
+                *g_out = match slip {
+                    Slip::NoSlip => 2.0 * vel[w] - sv / sw,
+                    Slip::FreeSlip => vel[w],
+                };
+                *p_out = phi * phi * p;
+                *rho_out = phi * rho;
+                *ph_out = best_phase;
+            },
+        );
 }
 
 #[cfg(test)]

@@ -71,6 +71,7 @@ pub mod viscous_stress;
 pub mod wall;
 mod wall_guard;
 mod wall_occlusion;
+mod wall_state_simd;
 pub mod wendland;
 
 pub use eos::{Eos, ResolvedEos};

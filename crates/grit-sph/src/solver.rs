@@ -120,6 +120,9 @@ pub struct SphSolver {
     /// Pair-loop data in the fluid grid's cell order.
     packed: Vec<PairData>,
     occlusion: crate::wall_occlusion::Occlusion,
+    /// Per wall set: the boundary Shepard sums of the wet fraction, kept while the set's
+    /// geometry is unchanged.
+    wall_sums: Vec<crate::adami_boundary::WallSumCache>,
     /// Per-chunk buffers of the pair-once pass.
     pair_scratch: crate::pair_once::PairOnceScratch,
 }
@@ -229,6 +232,7 @@ impl SphSolver {
             wall_grid_source: Vec::new(),
             packed: Vec::new(),
             occlusion: Default::default(),
+            wall_sums: Vec::new(),
             pair_scratch: Default::default(),
         })
     }
@@ -492,7 +496,12 @@ impl SphSolver {
                 mass: &fluid.mass,
                 phase: &fluid.phase,
             };
-            for (wall, wall_grid) in walls.iter_mut().zip(&self.wall_grids) {
+            self.wall_sums.resize_with(walls.len(), Default::default);
+            for ((wall, wall_grid), cache) in walls
+                .iter_mut()
+                .zip(&self.wall_grids)
+                .zip(self.wall_sums.iter_mut())
+            {
                 if let WallModel::Adami { slip } = wall.model {
                     extrapolate_wall_state(
                         wall,
@@ -505,6 +514,7 @@ impl SphSolver {
                         &self.eos,
                         &self.settings.phases,
                         &self.occlusion,
+                        cache,
                     );
                 }
             }
