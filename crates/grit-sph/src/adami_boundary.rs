@@ -45,7 +45,7 @@ use crate::eos::ResolvedEos;
 use crate::phase::FluidPhase;
 use crate::wall::{Slip, WallSet};
 use crate::wall_occlusion::Occlusion;
-use crate::wall_state_simd::{RangeList, WallSimd};
+use crate::wall_state_simd::{Scratch, WallSimd};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -320,7 +320,7 @@ pub(crate) fn extrapolate_with(
         .enumerate()
         .with_min_len(256)
         .for_each_init(
-            RangeList::default,
+            Scratch::default,
             |list, (w, ((((p_out, rho_out), g_out), ph_out), slot))| {
                 let (xw, nw, dw) = (pos[w], nrm[w], depth[w]);
                 let sums = match simd {

@@ -5,24 +5,27 @@
 //! CPUs, and kernels other than `WendlandC2::new(h)`, keep the scalar gathers.
 //!
 //! Bit-identical to the scalar gathers (`wet_sums_scalar`, `fluid_sum_scalar`), which visit
-//! `CellGrid::for_each_within`'s particles: the same slots in the same order, through
-//! `CellGrid::for_each_range_from` (a query's cells as slot ranges, whole rows where their
-//! cells follow each other with one periodic shift, in the visit order), and per lane the
-//! same IEEE operations in the same order (no fused multiply-add is formed):
-//! - the distance test `d = q_s - x_k`, `r2 = (dx dx + dy dy) + dz dz < (2h)^2` (the slot
-//!   with `r2 == 0` included, as in `for_each_within`) and the wet-side test
-//!   `-(d . n) - depth > 0` as masks, then the occlusion test of the lanes that pass (skipped
-//!   where no fluid particle has occluders, when it is false for all);
-//! - `WendlandC2::value(r2.sqrt())` with its `q >= 2` arm a blend to +0.0;
-//! - the products `p_f W`, `d (rho_f W)`, `v_f W` (or `m_f / rho_f W`), added lane by lane
-//!   for the lanes that pass, in slot order, the vectors as two (4 x f64) accumulators
-//!   `[sw, sp, srr.x, srr.y]`, `[srr.z, sv.x, sv.y, sv.z]` (component by component the
-//!   scalar additions), the nearest phase with strict `<` in order.
+//! `CellGrid::for_each_within`'s particles, in two stages per query:
+//! 1. `scan`: the query's slot ranges from `CellGrid::for_each_range_from` (its cells in the
+//!    visit order, whole rows where their cells follow each other with one periodic shift),
+//!    four slots at a time: `d = q_s - x_k`, `r2 = (dx dx + dy dy) + dz dz < (2h)^2` (the slot
+//!    with `r2 == 0` included, as in `for_each_within`) and the geometric wet-side test
+//!    `-(w . n) - depth > 0` (`w = d`, or `d - (x_m - x_w)` for `S_f`) as masks; the slots
+//!    that pass are packed, in order and without branches, into a `Candidates` buffer.
+//! 2. Groups of four of those through the vector arithmetic: the occlusion test per lane
+//!    (skipped where no fluid particle has occluders, when it is false for all; an occluded
+//!    lane adds +0.0, which leaves a sum that starts at +0.0 as it is),
+//!    `WendlandC2::value(r2.sqrt())` with the same IEEE operations in the same order (the
+//!    `q >= 2` arm a blend to +0.0; no fused multiply-add is formed), the products `p_f W`,
+//!    `d (rho_f W)`, `v_f W` (or `m_f / rho_f W`), added lane by lane in candidate order, the
+//!    vectors as two (4 x f64) accumulators `[sw, sp, srr.x, srr.y]`, `[srr.z, sv.x, sv.y,
+//!    sv.z]` (component by component the scalar additions), the nearest phase with strict `<`
+//!    in order. The fewer than four left over go through the scalar `WetSums::add`.
 //!
 //! Positions are read four slots at a time as six unaligned 128-bit loads from a
 //! bounds-checked `&[DVec3; 4]` (twelve f64 in a row), which is why this file allows `unsafe`;
-//! the fluid data of the lanes that pass is read with checked indexing into arrays that become
-//! vectors, and lanes leave vectors through `fluid_pair_simd.rs`'s checked `lanes`. Each
+//! the candidate buffer is written and read through `fluid_pair_simd.rs`'s checked `store4` /
+//! `load4` (its storage grown before each range), the fluid data by checked indexing. Each
 //! `unsafe` block says why it is sound. The boundary sum `S_b` of the wet fraction is not
 //! gathered here: `adami_boundary::WallSumCache` keeps it while the wall set's geometry is
 //! unchanged.
@@ -31,7 +34,7 @@
 
 use crate::adami_boundary::{FluidView, WetSums};
 use crate::cell_grid::CellGrid;
-use crate::fluid_pair_simd::Avx2;
+use crate::fluid_pair_simd::{Avx2, Candidates};
 use crate::wall_occlusion::Occlusion;
 use crate::wendland::WendlandC2;
 use glam::DVec3;
@@ -67,8 +70,19 @@ pub(crate) struct WallSimd {
 /// vector keeps its capacity: `(qs, start, end)` with `qs` the query point with the range's
 /// periodic shift (m) and slots `start..end`; empty ranges left out.
 #[derive(Debug, Clone, Default)]
-pub(crate) struct RangeList {
+struct RangeList {
     items: Vec<(DVec3, usize, usize)>,
+}
+
+/// Buffers of the gathers, one per task (kept between wall particles).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch {
+    /// The query's slot ranges.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    ranges: RangeList,
+    /// The slots that pass the distance and wet-side tests (their `index` is not used).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    cand: Candidates,
 }
 
 impl RangeList {
@@ -147,12 +161,12 @@ impl WallSimd {
         xw: &DVec3,
         n: &DVec3,
         depth: f64,
-        list: &mut RangeList,
+        scratch: &mut Scratch,
     ) -> WetSums {
         #[cfg(target_arch = "x86_64")]
         {
             // SAFETY: an `Avx2` token exists only where `Avx2::detect` found AVX and AVX2.
-            unsafe { avx2::wet_sums(self, fluid, grid, kernel, occlusion, xw, n, depth, list) }
+            unsafe { avx2::wet_sums(self, fluid, grid, kernel, occlusion, xw, n, depth, scratch) }
         }
         #[cfg(not(target_arch = "x86_64"))]
         crate::adami_boundary::wet_sums_scalar(fluid, grid, kernel, occlusion, *xw, *n, depth)
@@ -172,12 +186,16 @@ impl WallSimd {
         xm: DVec3,
         n: &DVec3,
         depth: f64,
-        list: &mut RangeList,
+        scratch: &mut Scratch,
     ) -> f64 {
         #[cfg(target_arch = "x86_64")]
         {
             // SAFETY: an `Avx2` token exists only where `Avx2::detect` found AVX and AVX2.
-            unsafe { avx2::fluid_sum(self, fluid, grid, kernel, occlusion, xw, xm, n, depth, list) }
+            unsafe {
+                avx2::fluid_sum(
+                    self, fluid, grid, kernel, occlusion, xw, xm, n, depth, scratch,
+                )
+            }
         }
         #[cfg(not(target_arch = "x86_64"))]
         crate::adami_boundary::fluid_sum_scalar(fluid, grid, kernel, occlusion, *xw, xm, *n, depth)
@@ -186,11 +204,13 @@ impl WallSimd {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{RangeList, WallSimd};
-    use crate::adami_boundary::{FluidView, WetSums, wet};
+    use super::{RangeList, Scratch, WallSimd};
+    use crate::adami_boundary::{FluidView, WetSums};
     use crate::cell_grid::CellGrid;
+    use crate::fluid_pair_simd::Candidates;
     use crate::fluid_pair_simd::LANES;
     use crate::fluid_pair_simd::avx2::{dot, lanes, sel, transpose};
+    use crate::fluid_pair_simd::avx2::{load4, store4};
     use crate::wall_occlusion::Occlusion;
     use crate::wendland::WendlandC2;
     use core::arch::x86_64::*;
@@ -307,6 +327,153 @@ mod avx2 {
         m
     }
 
+    /// For each 4-bit lane mask: the ascending list of its set lanes (padded with lane 0), as
+    /// lane numbers and as `permutevar8x32` indices (two 32-bit halves per f64 lane); the
+    /// table of `fluid_pair_simd.rs`, copied.
+    const fn pack_tables() -> ([[u32; 4]; 16], [[i32; 8]; 16]) {
+        let mut lane = [[0u32; 4]; 16];
+        let mut perm = [[0i32; 8]; 16];
+        let mut m = 0;
+        while m < 16 {
+            let (mut n, mut b) = (0usize, 0usize);
+            while b < 4 {
+                if m & (1 << b) != 0 {
+                    lane[m][n] = b as u32;
+                    perm[m][2 * n] = (2 * b) as i32;
+                    perm[m][2 * n + 1] = (2 * b + 1) as i32;
+                    n += 1;
+                }
+                b += 1;
+            }
+            m += 1;
+        }
+        (lane, perm)
+    }
+
+    /// [`pack_tables`], evaluated at compile time.
+    const PACK: ([[u32; 4]; 16], [[i32; 8]; 16]) = pack_tables();
+
+    /// Makes room for `extra` more entries after the first `cand.n` of `cand`.
+    fn reserve(cand: &mut Candidates, extra: usize) {
+        let need = cand.n + extra;
+        if cand.slot.len() < need {
+            let len = need.max(2 * cand.slot.len()).max(64);
+            cand.slot.resize(len, 0);
+            cand.dx.resize(len, 0.0);
+            cand.dy.resize(len, 0.0);
+            cand.dz.resize(len, 0.0);
+            cand.r2.resize(len, 0.0);
+        }
+    }
+
+    /// Collects into `cand` (emptied first), in the query's visit order, the slots of the
+    /// ranges `list` that pass the distance test and the geometric wet-side test (see the
+    /// module docs): their slot, `r2 = |q_s - x_k|^2` (m^2) and the wet-side vector
+    /// `w = (q_s - x_k) - off` (m) as `dx, dy, dz`. Four slots at a time, the kept lanes packed
+    /// to the front without branches; the fewer than four slots at the grid's end one by one
+    /// with the same operations.
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn scan(
+        c: &Consts,
+        pos: &[DVec3],
+        list: &RangeList,
+        off: DVec3,
+        n: DVec3,
+        depth: f64,
+        cand: &mut Candidates,
+    ) {
+        cand.n = 0;
+        let offv = [
+            _mm256_set1_pd(off.x),
+            _mm256_set1_pd(off.y),
+            _mm256_set1_pd(off.z),
+        ];
+        let r2max = lanes(c.r2max)[0];
+        for &(qs, start, end) in &list.items {
+            let q = [
+                _mm256_set1_pd(qs.x),
+                _mm256_set1_pd(qs.y),
+                _mm256_set1_pd(qs.z),
+            ];
+            reserve(cand, end - start + LANES);
+            let mut k = start;
+            while k < end {
+                let Some(block) = pos.get(k..).and_then(|p| p.first_chunk::<LANES>()) else {
+                    for (l, x) in pos.iter().enumerate().take(end).skip(k) {
+                        let d = qs - *x;
+                        let r2 = d.length_squared();
+                        let w = d - off;
+                        if r2 < r2max && -w.dot(n) - depth > 0.0 {
+                            let i = cand.n;
+                            cand.slot[i] = l as u32;
+                            (cand.dx[i], cand.dy[i], cand.dz[i]) = (w.x, w.y, w.z);
+                            cand.r2[i] = r2;
+                            cand.n += 1;
+                        }
+                    }
+                    break;
+                };
+                let x = load_xyz(block);
+                let d = [
+                    _mm256_sub_pd(q[0], x[0]),
+                    _mm256_sub_pd(q[1], x[1]),
+                    _mm256_sub_pd(q[2], x[2]),
+                ];
+                let r2 = dot(d, d);
+                let w = [
+                    _mm256_sub_pd(d[0], offv[0]),
+                    _mm256_sub_pd(d[1], offv[1]),
+                    _mm256_sub_pd(d[2], offv[2]),
+                ];
+                let mut m = c.pass(r2, w) as usize;
+                if end - k < LANES {
+                    m &= (1 << (end - k)) - 1;
+                }
+                let i = cand.n;
+                // SAFETY: `PACK.1[m]` is eight i32 (m < 16), read unaligned.
+                let perm = unsafe { _mm256_loadu_si256(PACK.1[m].as_ptr() as *const __m256i) };
+                let packed = |v: __m256d| {
+                    _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), perm))
+                };
+                store4(&mut cand.dx, i, packed(w[0]));
+                store4(&mut cand.dy, i, packed(w[1]));
+                store4(&mut cand.dz, i, packed(w[2]));
+                store4(&mut cand.r2, i, packed(r2));
+                let lane = &PACK.0[m];
+                let slot = &mut cand.slot[i..i + LANES];
+                for t in 0..LANES {
+                    slot[t] = k as u32 + lane[t];
+                }
+                cand.n += m.count_ones() as usize;
+                k += LANES;
+            }
+        }
+    }
+
+    /// Lanes for the set bits of `m`, all ones.
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn mask(m: i32) -> __m256d {
+        let bits = _mm256_setr_epi64x(1, 2, 4, 8);
+        _mm256_castsi256_pd(_mm256_cmpeq_epi64(
+            _mm256_and_si256(_mm256_set1_epi64x(i64::from(m)), bits),
+            bits,
+        ))
+    }
+
+    /// The particle indices of four candidates' slots.
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn particles(order: &[u32], slots: &[u32]) -> [u32; LANES] {
+        [
+            order[slots[0] as usize],
+            order[slots[1] as usize],
+            order[slots[2] as usize],
+            order[slots[3] as usize],
+        ]
+    }
+
     /// See [`WallSimd::wet_sums`].
     ///
     /// # Safety
@@ -322,102 +489,81 @@ mod avx2 {
         xw: &DVec3,
         n: &DVec3,
         depth: f64,
-        list: &mut RangeList,
+        scratch: &mut Scratch,
     ) -> WetSums {
         let c = Consts::new(s, n, depth);
         let (pos, order) = (grid.sorted_positions(), grid.cell_order());
-        let r2max = s.support * s.support;
+        let (list, cand) = (&mut scratch.ranges, &mut scratch.cand);
+        list.fill(grid, *xw, s.support);
+        scan(&c, pos, list, DVec3::ZERO, *n, depth, cand);
         let mut out = WetSums::default();
         let mut acc1 = _mm256_setzero_pd();
         let mut acc2 = _mm256_setzero_pd();
-        list.fill(grid, *xw, s.support);
-        for &(qs, start, end) in &list.items {
-            let q = [
-                _mm256_set1_pd(qs.x),
-                _mm256_set1_pd(qs.y),
-                _mm256_set1_pd(qs.z),
+        let groups = cand.n / LANES;
+        for g in 0..groups {
+            let o = g * LANES;
+            let js = particles(order, &cand.slot[o..o + LANES]);
+            let d = [load4(&cand.dx, o), load4(&cand.dy, o), load4(&cand.dz, o)];
+            let mut m = 0b1111;
+            if s.occluders {
+                m = occlude(occlusion, &js, d, *n, depth, m);
+            }
+            let r2 = load4(&cand.r2, o);
+            let w = c.value(r2);
+            let (mut p, mut rho) = ([0.0; LANES], [0.0; LANES]);
+            let (mut vx, mut vy, mut vz) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for l in 0..LANES {
+                let f = js[l] as usize;
+                p[l] = fluid.pressure[f];
+                rho[l] = fluid.density[f];
+                let v = fluid.velocity[f];
+                (vx[l], vy[l], vz[l]) = (v.x, v.y, v.z);
+            }
+            let vec = |a: [f64; LANES]| _mm256_setr_pd(a[0], a[1], a[2], a[3]);
+            let rw = _mm256_mul_pd(vec(rho), w);
+            let mut rows1 = [
+                w,
+                _mm256_mul_pd(vec(p), w),
+                _mm256_mul_pd(d[0], rw),
+                _mm256_mul_pd(d[1], rw),
             ];
-            let mut k = start;
-            while k < end {
-                let (Some(block), Some(slots)) = (
-                    pos.get(k..).and_then(|p| p.first_chunk::<LANES>()),
-                    order.get(k..).and_then(|o| o.first_chunk::<LANES>()),
-                ) else {
-                    // Fewer than four slots left in the grid: the scalar loop.
-                    tail(&mut out, &mut acc1, &mut acc2, |o| {
-                        for l in k..end {
-                            let d = qs - pos[l];
-                            let r2 = d.length_squared();
-                            let f = order[l] as usize;
-                            if r2 < r2max && wet(occlusion, f, d, *n, depth) {
-                                o.add(kernel, fluid, f, d, r2);
-                            }
-                        }
-                    });
-                    break;
-                };
-                let x = load_xyz(block);
-                let d = [
-                    _mm256_sub_pd(q[0], x[0]),
-                    _mm256_sub_pd(q[1], x[1]),
-                    _mm256_sub_pd(q[2], x[2]),
-                ];
-                let r2 = dot(d, d);
-                let mut m = c.pass(r2, d);
-                if end - k < LANES {
-                    m &= (1 << (end - k)) - 1;
+            let mut rows2 = [
+                _mm256_mul_pd(d[2], rw),
+                _mm256_mul_pd(vec(vx), w),
+                _mm256_mul_pd(vec(vy), w),
+                _mm256_mul_pd(vec(vz), w),
+            ];
+            if m != 0b1111 {
+                // Occluded lanes add +0.0, which leaves the sums (never -0.0) as they are.
+                let keep = mask(m);
+                let zero = _mm256_setzero_pd();
+                for r in rows1.iter_mut().chain(rows2.iter_mut()) {
+                    *r = sel(keep, *r, zero);
                 }
-                k += LANES;
-                if m == 0 {
-                    continue;
-                }
-                if s.occluders {
-                    m = occlude(occlusion, slots, d, *n, depth, m);
-                    if m == 0 {
-                        continue;
-                    }
-                }
-                let w = c.value(r2);
-                let (mut p, mut rho) = ([0.0; LANES], [0.0; LANES]);
-                let (mut vx, mut vy, mut vz) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-                for l in 0..LANES {
-                    if m & (1 << l) != 0 {
-                        let f = slots[l] as usize;
-                        p[l] = fluid.pressure[f];
-                        rho[l] = fluid.density[f];
-                        let v = fluid.velocity[f];
-                        (vx[l], vy[l], vz[l]) = (v.x, v.y, v.z);
-                    }
-                }
-                let vec = |a: [f64; LANES]| _mm256_setr_pd(a[0], a[1], a[2], a[3]);
-                let rw = _mm256_mul_pd(vec(rho), w);
-                // Lane l of column l: slot l's terms `[W, p W, d (rho W)]`, `[.., v W]`.
-                let t1 = transpose([
-                    w,
-                    _mm256_mul_pd(vec(p), w),
-                    _mm256_mul_pd(d[0], rw),
-                    _mm256_mul_pd(d[1], rw),
-                ]);
-                let t2 = transpose([
-                    _mm256_mul_pd(d[2], rw),
-                    _mm256_mul_pd(vec(vx), w),
-                    _mm256_mul_pd(vec(vy), w),
-                    _mm256_mul_pd(vec(vz), w),
-                ]);
-                let r2 = lanes(r2);
-                for l in 0..LANES {
-                    if m & (1 << l) != 0 {
-                        acc1 = _mm256_add_pd(acc1, t1[l]);
-                        acc2 = _mm256_add_pd(acc2, t2[l]);
-                        if r2[l] < out.best_r2 {
-                            out.best_r2 = r2[l];
-                            out.best_phase = fluid.phase[slots[l] as usize];
-                        }
-                    }
+            }
+            // Lane l of column l: candidate l's terms `[W, p W, d (rho W)]`, `[.., v W]`,
+            // added in candidate order.
+            let (t1, t2) = (transpose(rows1), transpose(rows2));
+            for l in 0..LANES {
+                acc1 = _mm256_add_pd(acc1, t1[l]);
+                acc2 = _mm256_add_pd(acc2, t2[l]);
+            }
+            let r2 = lanes(r2);
+            for l in 0..LANES {
+                if m & (1 << l) != 0 && r2[l] < out.best_r2 {
+                    out.best_r2 = r2[l];
+                    out.best_phase = fluid.phase[js[l] as usize];
                 }
             }
         }
         store(&mut out, acc1, acc2);
+        for i in groups * LANES..cand.n {
+            let f = order[cand.slot[i] as usize] as usize;
+            let d = DVec3::new(cand.dx[i], cand.dy[i], cand.dz[i]);
+            if !occlusion.blocks_wall(f, -d, *n, depth) {
+                out.add(kernel, fluid, f, d, cand.r2[i]);
+            }
+        }
         out
     }
 
@@ -430,21 +576,6 @@ mod avx2 {
         out.sp = a1[1];
         out.srr = DVec3::new(a1[2], a1[3], a2[0]);
         out.sv = DVec3::new(a2[1], a2[2], a2[3]);
-    }
-
-    /// Runs the scalar `body` on `out` holding the accumulators' sums, then loads them back.
-    #[inline]
-    #[target_feature(enable = "avx,avx2")]
-    fn tail(
-        out: &mut WetSums,
-        acc1: &mut __m256d,
-        acc2: &mut __m256d,
-        body: impl FnOnce(&mut WetSums),
-    ) {
-        store(out, *acc1, *acc2);
-        body(out);
-        *acc1 = _mm256_setr_pd(out.sw, out.sp, out.srr.x, out.srr.y);
-        *acc2 = _mm256_setr_pd(out.srr.z, out.sv.x, out.sv.y, out.sv.z);
     }
 
     /// See [`WallSimd::fluid_sum`].
@@ -463,84 +594,44 @@ mod avx2 {
         xm: DVec3,
         n: &DVec3,
         depth: f64,
-        list: &mut RangeList,
+        scratch: &mut Scratch,
     ) -> f64 {
         let c = Consts::new(s, n, depth);
         let (pos, order) = (grid.sorted_positions(), grid.cell_order());
-        let r2max = s.support * s.support;
-        // The wet-side test of the wall particle: d = d_m - (x_m - x_w).
-        let off = xm - *xw;
-        let offv = [
-            _mm256_set1_pd(off.x),
-            _mm256_set1_pd(off.y),
-            _mm256_set1_pd(off.z),
-        ];
-        let mut sum = 0.0;
+        let (list, cand) = (&mut scratch.ranges, &mut scratch.cand);
         list.fill(grid, xm, s.support);
-        for &(qs, start, end) in &list.items {
-            let q = [
-                _mm256_set1_pd(qs.x),
-                _mm256_set1_pd(qs.y),
-                _mm256_set1_pd(qs.z),
-            ];
-            let mut k = start;
-            while k < end {
-                let (Some(block), Some(slots)) = (
-                    pos.get(k..).and_then(|p| p.first_chunk::<LANES>()),
-                    order.get(k..).and_then(|o| o.first_chunk::<LANES>()),
-                ) else {
-                    // Fewer than four slots left in the grid: the scalar loop.
-                    for l in k..end {
-                        let dm = qs - pos[l];
-                        let r2 = dm.length_squared();
-                        let f = order[l] as usize;
-                        if r2 < r2max && wet(occlusion, f, dm - off, *n, depth) {
-                            sum += fluid.mass[f] / fluid.density[f] * kernel.value(r2.sqrt());
-                        }
-                    }
-                    break;
-                };
-                let x = load_xyz(block);
-                let dm = [
-                    _mm256_sub_pd(q[0], x[0]),
-                    _mm256_sub_pd(q[1], x[1]),
-                    _mm256_sub_pd(q[2], x[2]),
-                ];
-                let r2 = dot(dm, dm);
-                let d = [
-                    _mm256_sub_pd(dm[0], offv[0]),
-                    _mm256_sub_pd(dm[1], offv[1]),
-                    _mm256_sub_pd(dm[2], offv[2]),
-                ];
-                let mut m = c.pass(r2, d);
-                if end - k < LANES {
-                    m &= (1 << (end - k)) - 1;
+        // The wet-side test of the wall particle: w = d_m - (x_m - x_w).
+        scan(&c, pos, list, xm - *xw, *n, depth, cand);
+        let mut sum = 0.0;
+        let groups = cand.n / LANES;
+        for g in 0..groups {
+            let o = g * LANES;
+            let js = particles(order, &cand.slot[o..o + LANES]);
+            let mut m = 0b1111;
+            if s.occluders {
+                let d = [load4(&cand.dx, o), load4(&cand.dy, o), load4(&cand.dz, o)];
+                m = occlude(occlusion, &js, d, *n, depth, m);
+            }
+            let (mut mass, mut rho) = ([0.0; LANES], [0.0; LANES]);
+            for l in 0..LANES {
+                let f = js[l] as usize;
+                mass[l] = fluid.mass[f];
+                rho[l] = fluid.density[f];
+            }
+            let vec = |a: [f64; LANES]| _mm256_setr_pd(a[0], a[1], a[2], a[3]);
+            let w = c.value(load4(&cand.r2, o));
+            let term = lanes(_mm256_mul_pd(_mm256_div_pd(vec(mass), vec(rho)), w));
+            for (l, t) in term.iter().enumerate() {
+                if m & (1 << l) != 0 {
+                    sum += t;
                 }
-                k += LANES;
-                if m == 0 {
-                    continue;
-                }
-                if s.occluders {
-                    m = occlude(occlusion, slots, d, *n, depth, m);
-                    if m == 0 {
-                        continue;
-                    }
-                }
-                let (mut mass, mut rho) = ([0.0; LANES], [1.0; LANES]);
-                for l in 0..LANES {
-                    if m & (1 << l) != 0 {
-                        let f = slots[l] as usize;
-                        mass[l] = fluid.mass[f];
-                        rho[l] = fluid.density[f];
-                    }
-                }
-                let vec = |a: [f64; LANES]| _mm256_setr_pd(a[0], a[1], a[2], a[3]);
-                let term = _mm256_mul_pd(_mm256_div_pd(vec(mass), vec(rho)), c.value(r2));
-                for (l, t) in lanes(term).iter().enumerate() {
-                    if m & (1 << l) != 0 {
-                        sum += t;
-                    }
-                }
+            }
+        }
+        for i in groups * LANES..cand.n {
+            let f = order[cand.slot[i] as usize] as usize;
+            let d = DVec3::new(cand.dx[i], cand.dy[i], cand.dz[i]);
+            if !occlusion.blocks_wall(f, -d, *n, depth) {
+                sum += fluid.mass[f] / fluid.density[f] * kernel.value(cand.r2[i].sqrt());
             }
         }
         sum
@@ -549,7 +640,7 @@ mod avx2 {
 
 #[cfg(test)]
 mod tests {
-    use super::{RangeList, WallSimd};
+    use super::{Scratch, WallSimd};
     use crate::adami_boundary::{
         FluidView, WallSumCache, WetSums, extrapolate_with, fluid_sum_scalar, wet_sums_scalar,
     };
@@ -618,7 +709,7 @@ mod tests {
         let support = kernel.support();
         let occlusion = Occlusion::default();
         let simd = WallSimd::with(avx2, &kernel, &occlusion, n).unwrap();
-        let mut list = RangeList::default();
+        let mut list = Scratch::default();
         let (mut passed, mut total) = (0usize, 0usize);
         for periodic in [[false; 3], [true, false, false], [true; 3]] {
             let mut grid = CellGrid::default();
