@@ -185,19 +185,24 @@ pub(crate) struct WallSumCache {
     value: Vec<Option<f64>>,
 }
 
-/// Whether two slices of f64 have the same length and bits.
+/// Whether two slices of f64 have the same length and bits (a fold without early exit, so
+/// it runs as vector code over the whole wall set).
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .fold(0u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+            == 0
 }
 
 /// Whether two slices of vectors have the same length and bits.
 fn same_bits3(a: &[DVec3], b: &[DVec3]) -> bool {
     a.len() == b.len()
-        && a.iter().zip(b).all(|(x, y)| {
-            x.x.to_bits() == y.x.to_bits()
-                && x.y.to_bits() == y.y.to_bits()
-                && x.z.to_bits() == y.z.to_bits()
-        })
+        && a.iter().zip(b).fold(0u64, |acc, (x, y)| {
+            acc | (x.x.to_bits() ^ y.x.to_bits())
+                | (x.y.to_bits() ^ y.y.to_bits())
+                | (x.z.to_bits() ^ y.z.to_bits())
+        }) == 0
 }
 
 impl WallSumCache {
@@ -266,7 +271,7 @@ pub(crate) fn extrapolate_wall_state(
     occlusion: &Occlusion,
     cache: &mut WallSumCache,
 ) {
-    let simd = WallSimd::plan(kernel, occlusion, fluid.position.len());
+    let simd = WallSimd::plan(kernel, occlusion, fluid.position.len(), grid);
     extrapolate_with(
         wall,
         wall_grid,

@@ -22,11 +22,12 @@
 //!    sv.z]` (component by component the scalar additions), the nearest phase with strict `<`
 //!    in order. The fewer than four left over go through the scalar `WetSums::add`.
 //!
-//! Positions are read four slots at a time as six unaligned 128-bit loads from a
-//! bounds-checked `&[DVec3; 4]` (twelve f64 in a row), which is why this file allows `unsafe`;
-//! the candidate buffer is written and read through `fluid_pair_simd.rs`'s checked `store4` /
-//! `load4` (its storage grown before each range), the fluid data by checked indexing. Each
-//! `unsafe` block says why it is sound. The boundary sum `S_b` of the wet fraction is not
+//! The cell-ordered positions are copied per axis once per plan ([`WallSimd::plan`]) and read
+//! four slots at a time, like the candidate buffer (its storage grown before each range),
+//! through `fluid_pair_simd.rs`'s bounds-checked `load4` / `store4` subslices; the fluid data
+//! by checked indexing. The only `unsafe` left is the pack table's read (a fixed array) and
+//! entering the `#[target_feature]` code, which a `WallSimd` (holding an `Avx2` token)
+//! permits; each `unsafe` block says why it is sound. The boundary sum `S_b` of the wet fraction is not
 //! gathered here: `adami_boundary::WallSumCache` keeps it while the wall set's geometry is
 //! unchanged.
 
@@ -39,13 +40,8 @@ use crate::wall_occlusion::Occlusion;
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 
-// The position loads read a `DVec3` as three consecutive f64.
-const _: () = assert!(core::mem::size_of::<DVec3>() == 24);
-const _: () = assert!(core::mem::offset_of!(DVec3, y) == 8);
-const _: () = assert!(core::mem::offset_of!(DVec3, z) == 16);
-
 /// The AVX2 gathers for one kernel; exists only where the CPU has AVX2 (an [`Avx2`] token).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub(crate) struct WallSimd {
     /// Proof of AVX and AVX2 (from `Avx2::detect`): held, never read, so that a `WallSimd`
     /// exists only where the AVX2 code may run.
@@ -64,6 +60,9 @@ pub(crate) struct WallSimd {
     /// false for every particle, is skipped.
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     occluders: bool,
+    /// The fluid grid's cell-ordered positions per axis (m), for four-slot vector loads.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    xyz: [Vec<f64>; 3],
 }
 
 /// The slot ranges of one query in visit order, kept between queries (one per task) so the
@@ -127,9 +126,15 @@ fn kernel_constants(kernel: &WendlandC2) -> Option<(f64, f64)> {
 impl WallSimd {
     /// The AVX2 gathers for `kernel` where the CPU has AVX2 (checked here: call once per
     /// pass), `None` otherwise or for a kernel other than `WendlandC2::new(h)`.
-    /// `occlusion` holds the lists of the `n_fluid` fluid particles.
-    pub(crate) fn plan(kernel: &WendlandC2, occlusion: &Occlusion, n_fluid: usize) -> Option<Self> {
-        Self::with(Avx2::detect()?, kernel, occlusion, n_fluid)
+    /// `occlusion` holds the lists of the `n_fluid` fluid particles, `grid` is the fluid grid
+    /// the gathers will query (a gather given another grid runs the scalar one).
+    pub(crate) fn plan(
+        kernel: &WendlandC2,
+        occlusion: &Occlusion,
+        n_fluid: usize,
+        grid: &CellGrid,
+    ) -> Option<Self> {
+        Self::with(Avx2::detect()?, kernel, occlusion, n_fluid, grid)
     }
 
     /// [`WallSimd::plan`] with the CPU check done by the caller.
@@ -138,15 +143,28 @@ impl WallSimd {
         kernel: &WendlandC2,
         occlusion: &Occlusion,
         n_fluid: usize,
+        grid: &CellGrid,
     ) -> Option<Self> {
         let (alpha, inv_h) = kernel_constants(kernel)?;
+        let pos = grid.sorted_positions();
         Some(Self {
             avx2,
             alpha,
             inv_h,
             support: kernel.support(),
             occluders: (0..n_fluid).any(|i| occlusion.flagged(i)),
+            xyz: [
+                pos.iter().map(|p| p.x).collect(),
+                pos.iter().map(|p| p.y).collect(),
+                pos.iter().map(|p| p.z).collect(),
+            ],
         })
+    }
+
+    /// Whether `grid` is (by its length) the grid this plan was made for.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    fn serves(&self, grid: &CellGrid) -> bool {
+        grid.sorted_positions().len() == self.xyz[0].len()
     }
 
     /// The [`WetSums`] of the wall particle at `xw` (m; normal `n`, `depth` in m): bit for bit
@@ -164,11 +182,12 @@ impl WallSimd {
         scratch: &mut Scratch,
     ) -> WetSums {
         #[cfg(target_arch = "x86_64")]
-        {
+        if self.serves(grid) {
             // SAFETY: an `Avx2` token exists only where `Avx2::detect` found AVX and AVX2.
-            unsafe { avx2::wet_sums(self, fluid, grid, kernel, occlusion, xw, n, depth, scratch) }
+            return unsafe {
+                avx2::wet_sums(self, fluid, grid, kernel, occlusion, xw, n, depth, scratch)
+            };
         }
-        #[cfg(not(target_arch = "x86_64"))]
         crate::adami_boundary::wet_sums_scalar(fluid, grid, kernel, occlusion, *xw, *n, depth)
     }
 
@@ -215,30 +234,6 @@ mod avx2 {
     use crate::wendland::WendlandC2;
     use core::arch::x86_64::*;
     use glam::DVec3;
-
-    /// `[x, y, z]` of the four positions `block` (lane k: `block[k]`).
-    #[inline]
-    #[target_feature(enable = "avx,avx2")]
-    fn load_xyz(block: &[DVec3; LANES]) -> [__m256d; 3] {
-        let p = block.as_ptr() as *const f64;
-        // Twelve f64 x0 y0 z0 x1 y1 z1 x2 y2 z2 x3 y3 z3 (DVec3 is three f64, asserted at
-        // the top) as pairs: a = [x0 y0 x2 y2], b = [z0 x1 z2 x3], c = [y1 z1 y3 z3].
-        // SAFETY: `block` is a reference to four DVec3, twelve f64 in a row; the six 16-byte
-        // loads read f64 offsets 0..=11 from its start.
-        let (a, b, c) = unsafe {
-            let pair = |o: usize| _mm_loadu_pd(p.add(o));
-            (
-                _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(pair(0)), pair(6)),
-                _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(pair(2)), pair(8)),
-                _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(pair(4)), pair(10)),
-            )
-        };
-        [
-            _mm256_shuffle_pd::<0b1010>(a, b),
-            _mm256_shuffle_pd::<0b0101>(a, c),
-            _mm256_shuffle_pd::<0b1010>(b, c),
-        ]
-    }
 
     /// Per-query constants of a gather: the kernel, the wall particle's normal and depth,
     /// as vectors.
@@ -376,7 +371,7 @@ mod avx2 {
     #[target_feature(enable = "avx,avx2")]
     fn scan(
         c: &Consts,
-        pos: &[DVec3],
+        xyz: &[Vec<f64>; 3],
         list: &RangeList,
         off: DVec3,
         n: DVec3,
@@ -399,9 +394,9 @@ mod avx2 {
             reserve(cand, end - start + LANES);
             let mut k = start;
             while k < end {
-                let Some(block) = pos.get(k..).and_then(|p| p.first_chunk::<LANES>()) else {
-                    for (l, x) in pos.iter().enumerate().take(end).skip(k) {
-                        let d = qs - *x;
+                if k + LANES > xyz[0].len() {
+                    for l in k..end {
+                        let d = qs - DVec3::new(xyz[0][l], xyz[1][l], xyz[2][l]);
                         let r2 = d.length_squared();
                         let w = d - off;
                         if r2 < r2max && -w.dot(n) - depth > 0.0 {
@@ -413,12 +408,11 @@ mod avx2 {
                         }
                     }
                     break;
-                };
-                let x = load_xyz(block);
+                }
                 let d = [
-                    _mm256_sub_pd(q[0], x[0]),
-                    _mm256_sub_pd(q[1], x[1]),
-                    _mm256_sub_pd(q[2], x[2]),
+                    _mm256_sub_pd(q[0], load4(&xyz[0], k)),
+                    _mm256_sub_pd(q[1], load4(&xyz[1], k)),
+                    _mm256_sub_pd(q[2], load4(&xyz[2], k)),
                 ];
                 let r2 = dot(d, d);
                 let w = [
@@ -492,10 +486,10 @@ mod avx2 {
         scratch: &mut Scratch,
     ) -> WetSums {
         let c = Consts::new(s, n, depth);
-        let (pos, order) = (grid.sorted_positions(), grid.cell_order());
+        let order = grid.cell_order();
         let (list, cand) = (&mut scratch.ranges, &mut scratch.cand);
         list.fill(grid, *xw, s.support);
-        scan(&c, pos, list, DVec3::ZERO, *n, depth, cand);
+        scan(&c, &s.xyz, list, DVec3::ZERO, *n, depth, cand);
         let mut out = WetSums::default();
         let mut acc1 = _mm256_setzero_pd();
         let mut acc2 = _mm256_setzero_pd();
@@ -597,11 +591,11 @@ mod avx2 {
         scratch: &mut Scratch,
     ) -> f64 {
         let c = Consts::new(s, n, depth);
-        let (pos, order) = (grid.sorted_positions(), grid.cell_order());
+        let order = grid.cell_order();
         let (list, cand) = (&mut scratch.ranges, &mut scratch.cand);
         list.fill(grid, xm, s.support);
         // The wet-side test of the wall particle: w = d_m - (x_m - x_w).
-        scan(&c, pos, list, xm - *xw, *n, depth, cand);
+        scan(&c, &s.xyz, list, xm - *xw, *n, depth, cand);
         let mut sum = 0.0;
         let groups = cand.n / LANES;
         for g in 0..groups {
@@ -708,12 +702,12 @@ mod tests {
         let kernel = crate::wendland::WendlandC2::new(0.06);
         let support = kernel.support();
         let occlusion = Occlusion::default();
-        let simd = WallSimd::with(avx2, &kernel, &occlusion, n).unwrap();
         let mut list = Scratch::default();
         let (mut passed, mut total) = (0usize, 0usize);
         for periodic in [[false; 3], [true, false, false], [true; 3]] {
             let mut grid = CellGrid::default();
             grid.rebuild(min, max, support, periodic, &pos);
+            let simd = WallSimd::with(avx2, &kernel, &occlusion, n, &grid).unwrap();
             for k in 0..600 {
                 let nrm = DVec3::new(rnd(), rnd(), rnd()).normalize();
                 let depth = match k % 3 {
@@ -859,7 +853,7 @@ mod tests {
             let phases = &solver.settings().phases;
             let occluded = (0..fluid.len()).any(|i| ctx.occlusion.flagged(i));
             assert_eq!(occluded, plate, "occluders");
-            let simd = WallSimd::plan(&ctx.kernel, ctx.occlusion, fluid.len());
+            let simd = WallSimd::plan(&ctx.kernel, ctx.occlusion, fluid.len(), ctx.grid);
             assert_eq!(simd.is_some(), Avx2::detect().is_some());
             let mut above = 0;
             for (s, (wall, wall_grid)) in walls.iter().zip(ctx.wall_grids).enumerate() {
