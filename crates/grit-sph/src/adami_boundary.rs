@@ -254,6 +254,44 @@ pub(crate) fn fluid_sum_scalar(
     s_fluid
 }
 
+/// The box around the fluid beyond which, on an axis that is not periodic, a point has no
+/// fluid particle within the kernel support: the fluid's bounding box grown by the support
+/// and a margin (1e-9 of the coordinates' and support's magnitude, far above the rounding of
+/// the grid query's `r2`), so a wall particle outside it gathers nothing, exactly as the query
+/// would find (`d` on such an axis is `x_w - x_f` without an image shift).
+struct FluidReach {
+    /// Corners of the grown box, m.
+    lo: DVec3,
+    hi: DVec3,
+    /// Periodic axes (never tested).
+    periodic: [bool; 3],
+}
+
+impl FluidReach {
+    /// The box of `position` (m) grown by `support` (m); NaN coordinates are left out (such a
+    /// particle is never within the support of anything), infinite ones make the box infinite.
+    fn new(position: &[DVec3], support: f64, periodic: [bool; 3]) -> Self {
+        let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        for p in position {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        let scale = lo.abs().max_element().max(hi.abs().max_element());
+        let grow = support + 1e-9 * (scale + support);
+        Self {
+            lo: lo - grow,
+            hi: hi + grow,
+            periodic,
+        }
+    }
+
+    /// Whether `x` (m) lies outside the box on an axis that is not periodic (false for NaN).
+    #[inline]
+    fn dry(&self, x: DVec3) -> bool {
+        (0..3).any(|a| !self.periodic[a] && (x[a] < self.lo[a] || x[a] > self.hi[a]))
+    }
+}
+
 /// Updates `pressure`, `density`, `ghost_velocity` and `ghost_phase` of an Adami wall set;
 /// `wall_grid` is the cell grid over the set's own positions. The wet-side sums run through
 /// the AVX2 path of `wall_state_simd.rs` where the CPU has AVX2 (bit-identical results).
@@ -269,6 +307,7 @@ pub(crate) fn extrapolate_wall_state(
     eos: &[ResolvedEos],
     phases: &[FluidPhase],
     occlusion: &Occlusion,
+    periodic: [bool; 3],
     cache: &mut WallSumCache,
 ) {
     let simd = WallSimd::plan(kernel, occlusion, fluid.position.len(), grid);
@@ -283,6 +322,7 @@ pub(crate) fn extrapolate_wall_state(
         eos,
         phases,
         occlusion,
+        periodic,
         cache,
         simd.as_ref(),
     );
@@ -302,10 +342,13 @@ pub(crate) fn extrapolate_with(
     eos: &[ResolvedEos],
     phases: &[FluidPhase],
     occlusion: &Occlusion,
+    periodic: [bool; 3],
     cache: &mut WallSumCache,
     simd: Option<&WallSimd>,
 ) {
     let support = kernel.support();
+    // Wall particles far from all fluid (most of a tank's walls) skip the gathers.
+    let reach = FluidReach::new(fluid.position, support, periodic);
     cache.validate(wall, support);
     let spacing = wall.spacing;
     let (pos, nrm, depth, vel, acc, vol) = (
@@ -329,6 +372,7 @@ pub(crate) fn extrapolate_with(
             |list, (w, ((((p_out, rho_out), g_out), ph_out), slot))| {
                 let (xw, nw, dw) = (pos[w], nrm[w], depth[w]);
                 let sums = match simd {
+                    _ if reach.dry(xw) => WetSums::default(),
                     Some(s) => {
                         s.wet_sums(fluid, grid, kernel, occlusion, &pos[w], &nrm[w], dw, list)
                     }

@@ -514,6 +514,7 @@ impl SphSolver {
                         &self.eos,
                         &self.settings.phases,
                         &self.occlusion,
+                        self.settings.domain.periodic,
                         cache,
                     );
                 }

@@ -851,11 +851,14 @@ mod tests {
             };
             let eos: Vec<ResolvedEos> = (0..2).map(|p| *solver.eos(p).unwrap()).collect();
             let phases = &solver.settings().phases;
+            let periodic = solver.settings().domain.periodic;
             let occluded = (0..fluid.len()).any(|i| ctx.occlusion.flagged(i));
             assert_eq!(occluded, plate, "occluders");
             let simd = WallSimd::plan(&ctx.kernel, ctx.occlusion, fluid.len(), ctx.grid);
             assert_eq!(simd.is_some(), Avx2::detect().is_some());
             let mut above = 0;
+            let dry = walls[0].density.iter().filter(|&&r| r == 1000.0).count();
+            assert!(dry > 100, "plate {plate}: {dry} dry wall particles");
             for (s, (wall, wall_grid)) in walls.iter().zip(ctx.wall_grids).enumerate() {
                 for (slip, accel) in [
                     (Slip::NoSlip, DVec3::ZERO),
@@ -866,7 +869,7 @@ mod tests {
                     let what = format!("plate {plate} set {s} {slip:?} a {accel}");
                     let mut w = wall.clone();
                     w.acceleration.iter_mut().for_each(|a| *a = accel);
-                    let run = |w: &mut WallSet, cache: &mut WallSumCache, simd| {
+                    let run_with = |w: &mut WallSet, cache: &mut WallSumCache, simd, periodic| {
                         extrapolate_with(
                             w,
                             wall_grid,
@@ -878,13 +881,22 @@ mod tests {
                             &eos,
                             phases,
                             ctx.occlusion,
+                            periodic,
                             cache,
                             simd,
                         );
                         state_bits(w)
                     };
+                    let run = |w: &mut WallSet, cache: &mut WallSumCache, simd| {
+                        run_with(w, cache, simd, periodic)
+                    };
+                    // The reference: every wall particle through the scalar gather (all axes
+                    // taken as periodic: no particle skipped as far from the fluid).
+                    let mut cache = WallSumCache::default();
+                    let full = run_with(&mut w, &mut cache, None, [true; 3]);
                     let mut cache = WallSumCache::default();
                     let scalar = run(&mut w, &mut cache, None);
+                    assert_eq!(full, scalar, "{what}: dry particles skipped");
                     let warm = run(&mut w, &mut cache, None);
                     assert_eq!(scalar, warm, "{what}: scalar, warm cache");
                     above += w.density.iter().filter(|&&r| r < 900.0).count();
