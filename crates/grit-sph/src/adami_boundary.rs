@@ -173,13 +173,17 @@ pub(crate) fn wet_sums_scalar(
 /// a wall grid only when the positions change).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct WallSumCache {
-    /// Geometry the values belong to: positions (m), normals, depths (m), volumes (m^3).
+    /// Positions the values belong to, m.
     position: Vec<DVec3>,
+    /// Unit normals the values belong to.
     normal: Vec<DVec3>,
+    /// Depths the values belong to, m.
     depth: Vec<f64>,
+    /// Volumes the values belong to, m^3.
     volume: Vec<f64>,
-    /// Wall spacing and kernel support the values belong to (bits), m.
+    /// Bits of the wall spacing the values belong to (m).
     spacing: u64,
+    /// Bits of the kernel support the values belong to (m).
     support: u64,
     /// `S_b` per wall particle, `None` until computed.
     value: Vec<Option<f64>>,
@@ -260,8 +264,9 @@ pub(crate) fn fluid_sum_scalar(
 /// the grid query's `r2`), so a wall particle outside it gathers nothing, exactly as the query
 /// would find (`d` on such an axis is `x_w - x_f` without an image shift).
 struct FluidReach {
-    /// Corners of the grown box, m.
+    /// Lower corner of the grown box, m.
     lo: DVec3,
+    /// Upper corner of the grown box, m.
     hi: DVec3,
     /// Periodic axes (never tested).
     periodic: [bool; 3],

@@ -70,6 +70,7 @@ pub(crate) struct WallSimd {
 /// periodic shift (m) and slots `start..end`; empty ranges left out.
 #[derive(Debug, Clone, Default)]
 struct RangeList {
+    /// `(qs, start, end)` per range, in visit order.
     items: Vec<(DVec3, usize, usize)>,
 }
 
@@ -170,6 +171,7 @@ impl WallSimd {
     /// The [`WetSums`] of the wall particle at `xw` (m; normal `n`, `depth` in m): bit for bit
     /// those of `wet_sums_scalar`.
     #[allow(clippy::too_many_arguments)]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
     pub(crate) fn wet_sums(
         &self,
         fluid: &FluidView<'_>,
@@ -195,6 +197,7 @@ impl WallSimd {
     /// fluid on the wet side of the wall particle at `xw` (normal `n`, `depth` in m): bit for
     /// bit `fluid_sum_scalar`.
     #[allow(clippy::too_many_arguments)]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
     pub(crate) fn fluid_sum(
         &self,
         fluid: &FluidView<'_>,
@@ -208,19 +211,19 @@ impl WallSimd {
         scratch: &mut Scratch,
     ) -> f64 {
         #[cfg(target_arch = "x86_64")]
-        {
+        if self.serves(grid) {
             // SAFETY: an `Avx2` token exists only where `Avx2::detect` found AVX and AVX2.
-            unsafe {
+            return unsafe {
                 avx2::fluid_sum(
                     self, fluid, grid, kernel, occlusion, xw, xm, n, depth, scratch,
                 )
-            }
+            };
         }
-        #[cfg(not(target_arch = "x86_64"))]
         crate::adami_boundary::fluid_sum_scalar(fluid, grid, kernel, occlusion, *xw, xm, *n, depth)
     }
 }
 
+/// The AVX2 code: callable only with an `Avx2` token's proof (through `WallSimd`).
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{RangeList, Scratch, WallSimd};
@@ -238,14 +241,20 @@ mod avx2 {
     /// Per-query constants of a gather: the kernel, the wall particle's normal and depth,
     /// as vectors.
     struct Consts {
+        /// Kernel normalisation, 1/m^3.
         alpha: __m256d,
+        /// `1 / h`, 1/m.
         inv_h: __m256d,
+        /// `(2h)^2`, m^2.
         r2max: __m256d,
+        /// The wall particle's unit normal per axis.
         n: [__m256d; 3],
+        /// The wall particle's depth, m.
         depth: __m256d,
     }
 
     impl Consts {
+        /// The constants of plan `s` for a wall particle with normal `n` and `depth` (m).
         #[inline]
         #[target_feature(enable = "avx,avx2")]
         fn new(s: &WallSimd, n: &DVec3, depth: f64) -> Self {
@@ -656,10 +665,12 @@ mod tests {
         }
     }
 
+    /// The bits of a vector's components.
     fn bits3(v: DVec3) -> [u64; 3] {
         [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]
     }
 
+    /// The bits of every field of a [`WetSums`].
     fn sum_bits(s: &WetSums) -> Vec<u64> {
         let mut b = vec![s.sw.to_bits(), s.sp.to_bits(), s.best_r2.to_bits()];
         b.extend(bits3(s.srr));
