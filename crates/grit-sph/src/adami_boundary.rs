@@ -258,11 +258,15 @@ pub(crate) fn fluid_sum_scalar(
     s_fluid
 }
 
-/// The box around the fluid beyond which, on an axis that is not periodic, a point has no
-/// fluid particle within the kernel support: the fluid's bounding box grown by the support
-/// and a margin (1e-9 of the coordinates' and support's magnitude, far above the rounding of
-/// the grid query's `r2`), so a wall particle outside it gathers nothing, exactly as the query
-/// would find (`d` on such an axis is `x_w - x_f` without an image shift).
+/// Where a point has no fluid particle within the kernel support `R`, so that a wall particle
+/// there gathers nothing, exactly as the grid query would find (the tests are conservative):
+/// 1. outside, on an axis that is not periodic, the fluid's bounding box grown by `R` and a
+///    margin (1e-9 of the coordinates' and support's magnitude, far above the rounding of the
+///    query's `r2`; `d` on such an axis is `x_w - x_f` without an image shift);
+/// 2. without periodic axes, in a cell of a coarse occupancy grid over the fluid's box (cells
+///    of `c = R (1 + 1e-6)`, cell coordinates `t = (x - lo) / c`) none of whose 27 neighbours
+///    holds fluid: a pair closer than `R` has computed `|t_w - t_f| < 1 - 1e-6 + 3e-10` on
+///    every axis (at most 1e6 cells per axis), so its cells are neighbours.
 struct FluidReach {
     /// Lower corner of the grown box, m.
     lo: DVec3,
@@ -270,11 +274,82 @@ struct FluidReach {
     hi: DVec3,
     /// Periodic axes (never tested).
     periodic: [bool; 3],
+    /// The occupancy grid, where there is one.
+    near: Option<Occupancy>,
+}
+
+/// Cells of the fluid's box holding fluid or next to a cell that does (see [`FluidReach`]).
+struct Occupancy {
+    /// Lower corner of the fluid's box, m.
+    lo: DVec3,
+    /// Cell size, m.
+    cell: f64,
+    /// Cells per axis.
+    dims: [usize; 3],
+    /// Per cell (x fastest): fluid in it or in a neighbour.
+    near: Vec<bool>,
+}
+
+impl Occupancy {
+    /// The cell of `x` (m), `None` outside the grid (or NaN).
+    #[inline]
+    fn cell(&self, x: DVec3) -> Option<usize> {
+        let mut c = [0usize; 3];
+        for a in 0..3 {
+            let t = (x[a] - self.lo[a]) / self.cell;
+            if !(t >= 0.0 && t < self.dims[a] as f64) {
+                return None;
+            }
+            c[a] = t as usize;
+        }
+        Some((c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0])
+    }
+
+    /// The grid over the box `lo..hi` (m, finite) of `position` with cells of `cell` (m), or
+    /// `None` when it would have more than 1e6 cells along an axis or 2^20 in all.
+    fn new(position: &[DVec3], lo: DVec3, hi: DVec3, cell: f64) -> Option<Self> {
+        let mut dims = [0usize; 3];
+        for a in 0..3 {
+            let n = ((hi[a] - lo[a]) / cell).floor();
+            if !(n.is_finite() && (0.0..=1e6).contains(&n)) {
+                return None;
+            }
+            dims[a] = n as usize + 2;
+        }
+        if dims.iter().product::<usize>() > 1 << 20 {
+            return None;
+        }
+        let mut g = Self {
+            lo,
+            cell,
+            dims,
+            near: vec![false; dims.iter().product()],
+        };
+        let mut occupied = vec![false; g.near.len()];
+        for p in position {
+            if let Some(c) = g.cell(*p) {
+                occupied[c] = true;
+            }
+        }
+        // Dilate by one cell along each axis in turn (the 27-cell neighbourhood).
+        let strides = [1, dims[0], dims[0] * dims[1]];
+        for a in 0..3 {
+            for (c, out) in g.near.iter_mut().enumerate() {
+                let i = (c / strides[a]) % dims[a];
+                *out = occupied[c]
+                    || (i > 0 && occupied[c - strides[a]])
+                    || (i + 1 < dims[a] && occupied[c + strides[a]]);
+            }
+            occupied.copy_from_slice(&g.near);
+        }
+        Some(g)
+    }
 }
 
 impl FluidReach {
-    /// The box of `position` (m) grown by `support` (m); NaN coordinates are left out (such a
-    /// particle is never within the support of anything), infinite ones make the box infinite.
+    /// The reach of the fluid at `position` (m) for support `support` (m); NaN coordinates are
+    /// left out (such a particle is never within the support of anything), infinite ones make
+    /// the box infinite (and leave out the occupancy grid).
     fn new(position: &[DVec3], support: f64, periodic: [bool; 3]) -> Self {
         let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
         for p in position {
@@ -283,17 +358,29 @@ impl FluidReach {
         }
         let scale = lo.abs().max_element().max(hi.abs().max_element());
         let grow = support + 1e-9 * (scale + support);
+        let near = if periodic.iter().any(|&p| p) || !(lo.is_finite() && hi.is_finite()) {
+            None
+        } else {
+            Occupancy::new(position, lo, hi, support * (1.0 + 1e-6))
+        };
         Self {
             lo: lo - grow,
             hi: hi + grow,
             periodic,
+            near,
         }
     }
 
-    /// Whether `x` (m) lies outside the box on an axis that is not periodic (false for NaN).
+    /// Whether no fluid lies within the support of `x` (m) by the tests above (false for NaN).
     #[inline]
     fn dry(&self, x: DVec3) -> bool {
-        (0..3).any(|a| !self.periodic[a] && (x[a] < self.lo[a] || x[a] > self.hi[a]))
+        if (0..3).any(|a| !self.periodic[a] && (x[a] < self.lo[a] || x[a] > self.hi[a])) {
+            return true;
+        }
+        match &self.near {
+            Some(g) => g.cell(x).is_some_and(|c| !g.near[c]),
+            None => false,
+        }
     }
 }
 
@@ -480,5 +567,52 @@ mod tests {
         // No fluid-side room: the particle counts fully.
         assert_eq!(wet_fraction(0.0, 0.9), 1.0);
         assert_eq!(wet_fraction(0.0, f64::NAN), 1.0);
+    }
+
+    #[test]
+    fn dry_points_have_no_fluid_within_the_support() {
+        // An L-shaped cloud (a column and a floor layer) and query points around it, on and
+        // near cell edges: every point called dry has no fluid particle closer than the
+        // support, and points far from the cloud inside its bounding box are called dry.
+        let mut s = 12345u64;
+        let mut rnd = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut fluid = Vec::new();
+        for _ in 0..2000 {
+            fluid.push(DVec3::new(rnd() * 0.3, rnd(), rnd() * 0.6));
+            fluid.push(DVec3::new(rnd() * 1.2, rnd(), rnd() * 0.1));
+        }
+        let support = 0.12;
+        let reach = FluidReach::new(&fluid, support, [false; 3]);
+        assert!(reach.near.is_some());
+        let (mut dry, mut inside_dry) = (0, 0);
+        for k in 0..20000 {
+            let mut x = DVec3::new(rnd() * 1.6 - 0.2, rnd() * 1.4 - 0.2, rnd() * 1.0 - 0.2);
+            if k % 3 == 0 {
+                // Exactly one support away from a fluid particle along an axis.
+                let f = fluid[k % fluid.len()];
+                x = f + [DVec3::X, DVec3::Y, DVec3::Z][k % 9 / 3] * support;
+            }
+            if reach.dry(x) {
+                dry += 1;
+                let inside = x.cmpge(DVec3::ZERO).all() && x.cmple(DVec3::new(1.2, 1.0, 0.6)).all();
+                inside_dry += usize::from(inside);
+                let nearest = fluid
+                    .iter()
+                    .map(|f| (x - *f).length())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(nearest >= support, "{x}: fluid at {nearest}");
+            }
+        }
+        assert!(dry > 3000 && inside_dry > 1000, "{dry} {inside_dry}");
+        // Periodic axes: the box test skips them, the occupancy grid is off.
+        let periodic = FluidReach::new(&fluid, support, [true, false, false]);
+        assert!(periodic.near.is_none());
+        assert!(!periodic.dry(DVec3::new(5.0, 0.5, 0.05)));
+        assert!(!reach.dry(DVec3::NAN));
     }
 }
