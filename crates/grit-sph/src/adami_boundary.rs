@@ -45,6 +45,7 @@ use crate::eos::ResolvedEos;
 use crate::phase::FluidPhase;
 use crate::wall::{Slip, WallSet};
 use crate::wall_occlusion::Occlusion;
+use crate::wall_state_simd::{Scratch, WallSimd};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -78,8 +79,315 @@ pub fn wet_fraction(s_fluid: f64, s_wall: f64) -> f64 {
     (4.0 * r - 1.0).clamp(MIN_WET_FRACTION, 1.0)
 }
 
+/// Kernel-weighted sums of the wet-side fluid around one wall particle (Adami's eqs. 22-28
+/// before the division): `sw = sum W` (1/m^3), `sp = sum p_f W` (Pa/m^3), `srr = sum (x_w -
+/// x_f) rho_f W` (kg/m^5, as a vector), `sv = sum v_f W` (m/s/m^3), and the phase of the
+/// nearest wet-side fluid particle (`best_r2`, m^2, with strict `<` in visit order).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WetSums {
+    /// `sum W`, 1/m^3.
+    pub sw: f64,
+    /// `sum p_f W`, Pa/m^3.
+    pub sp: f64,
+    /// `sum d rho_f W` with `d = x_w - x_f`, kg/m^5.
+    pub srr: DVec3,
+    /// `sum v_f W`, m/(s m^3).
+    pub sv: DVec3,
+    /// Squared distance of the nearest contributing particle so far, m^2.
+    pub best_r2: f64,
+    /// Phase of that particle.
+    pub best_phase: u8,
+}
+
+impl Default for WetSums {
+    fn default() -> Self {
+        Self {
+            sw: 0.0,
+            sp: 0.0,
+            srr: DVec3::ZERO,
+            sv: DVec3::ZERO,
+            best_r2: f64::INFINITY,
+            best_phase: 0,
+        }
+    }
+}
+
+impl WetSums {
+    /// Adds fluid particle `f` at `d = x_w - x_f` (m), `r2 = |d|^2` (m^2): the scalar terms
+    /// every path adds, in this order.
+    #[inline(always)]
+    pub(crate) fn add(
+        &mut self,
+        kernel: &WendlandC2,
+        fluid: &FluidView<'_>,
+        f: usize,
+        d: DVec3,
+        r2: f64,
+    ) {
+        let wgt = kernel.value(r2.sqrt());
+        self.sw += wgt;
+        self.sp += fluid.pressure[f] * wgt;
+        self.srr += d * (fluid.density[f] * wgt);
+        self.sv += fluid.velocity[f] * wgt;
+        if r2 < self.best_r2 {
+            self.best_r2 = r2;
+            self.best_phase = fluid.phase[f];
+        }
+    }
+}
+
+/// Wet side of wall particle `w` (unit normal `n`, depth `depth` in m): fluid particle `f` at
+/// `d = x_w - x_f` (m) lies in front of the particle's surface point (`x_f - anchor = -d - n
+/// depth`) and is not seen through another face of a thin wall.
+#[inline(always)]
+pub(crate) fn wet(occlusion: &Occlusion, f: usize, d: DVec3, n: DVec3, depth: f64) -> bool {
+    -d.dot(n) - depth > 0.0 && !occlusion.blocks_wall(f, -d, n, depth)
+}
+
+/// The reference gather of [`WetSums`] for the wall particle at `xw` (normal `n`, depth in
+/// m): `for_each_within` over the fluid grid, the wet-side test per particle.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn wet_sums_scalar(
+    fluid: &FluidView<'_>,
+    grid: &CellGrid,
+    kernel: &WendlandC2,
+    occlusion: &Occlusion,
+    xw: DVec3,
+    n: DVec3,
+    depth: f64,
+) -> WetSums {
+    let mut s = WetSums::default();
+    grid.for_each_within(fluid.position, xw, kernel.support(), |f, d, r2| {
+        if wet(occlusion, f, d, n, depth) {
+            s.add(kernel, fluid, f, d, r2);
+        }
+    });
+    s
+}
+
+/// The boundary Shepard sums `S_b` of the wet fraction (dimensionless, one per wall particle,
+/// computed when first needed) of one wall set, kept while the set's geometry (positions,
+/// normals, depths, volumes, spacing) and the kernel support keep their bits: for fixed walls
+/// `S_b` is the same every step, so only moving walls recompute it. A value is exactly the
+/// one the gather would give again (the same inputs, the same wall grid: the solver rebuilds
+/// a wall grid only when the positions change).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct WallSumCache {
+    /// Positions the values belong to, m.
+    position: Vec<DVec3>,
+    /// Unit normals the values belong to.
+    normal: Vec<DVec3>,
+    /// Depths the values belong to, m.
+    depth: Vec<f64>,
+    /// Volumes the values belong to, m^3.
+    volume: Vec<f64>,
+    /// Bits of the wall spacing the values belong to (m).
+    spacing: u64,
+    /// Bits of the kernel support the values belong to (m).
+    support: u64,
+    /// `S_b` per wall particle, `None` until computed.
+    value: Vec<Option<f64>>,
+}
+
+/// Whether two slices of f64 have the same length and bits (a fold without early exit, so
+/// it runs as vector code over the whole wall set).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .fold(0u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits()))
+            == 0
+}
+
+/// Whether two slices of vectors have the same length and bits.
+fn same_bits3(a: &[DVec3], b: &[DVec3]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).fold(0u64, |acc, (x, y)| {
+            acc | (x.x.to_bits() ^ y.x.to_bits())
+                | (x.y.to_bits() ^ y.y.to_bits())
+                | (x.z.to_bits() ^ y.z.to_bits())
+        }) == 0
+}
+
+impl WallSumCache {
+    /// Keeps the values if `wall`'s geometry and `support` (m) are those they belong to;
+    /// otherwise forgets them and records the new geometry.
+    fn validate(&mut self, wall: &WallSet, support: f64) {
+        let same = self.spacing == wall.spacing.to_bits()
+            && self.support == support.to_bits()
+            && self.value.len() == wall.len()
+            && same_bits3(&self.position, &wall.position)
+            && same_bits3(&self.normal, &wall.normal)
+            && same_bits(&self.depth, &wall.depth)
+            && same_bits(&self.volume, &wall.volume);
+        if same {
+            return;
+        }
+        self.position.clone_from(&wall.position);
+        self.normal.clone_from(&wall.normal);
+        self.depth.clone_from(&wall.depth);
+        self.volume.clone_from(&wall.volume);
+        self.spacing = wall.spacing.to_bits();
+        self.support = support.to_bits();
+        self.value.clear();
+        self.value.resize(wall.len(), None);
+    }
+}
+
+/// The reference gather of the fluid Shepard sum `S_f = sum_f m_f / rho_f W(x_m - x_f)` of
+/// the wet fraction at `xm` (m), over the fluid on the wet side of the wall particle at `xw`
+/// (normal `n`, depth in m; relative to x_w: `x_f - x_w = (x_m - x_w) - d_m`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn fluid_sum_scalar(
+    fluid: &FluidView<'_>,
+    grid: &CellGrid,
+    kernel: &WendlandC2,
+    occlusion: &Occlusion,
+    xw: DVec3,
+    xm: DVec3,
+    n: DVec3,
+    depth: f64,
+) -> f64 {
+    let mut s_fluid = 0.0;
+    grid.for_each_within(fluid.position, xm, kernel.support(), |f, dm, r2| {
+        let d = dm - (xm - xw);
+        if wet(occlusion, f, d, n, depth) {
+            s_fluid += fluid.mass[f] / fluid.density[f] * kernel.value(r2.sqrt());
+        }
+    });
+    s_fluid
+}
+
+/// Where a point has no fluid particle within the kernel support `R`, so that a wall particle
+/// there gathers nothing, exactly as the grid query would find (the tests are conservative):
+/// 1. outside, on an axis that is not periodic, the fluid's bounding box grown by `R` and a
+///    margin (1e-9 of the coordinates' and support's magnitude, far above the rounding of the
+///    query's `r2`; `d` on such an axis is `x_w - x_f` without an image shift);
+/// 2. without periodic axes, in a cell of a coarse occupancy grid over the fluid's box (cells
+///    of `c = R (1 + 1e-6)`, cell coordinates `t = (x - lo) / c`) none of whose 27 neighbours
+///    holds fluid: a pair closer than `R` has computed `|t_w - t_f| < 1 - 1e-6 + 3e-10` on
+///    every axis (at most 1e6 cells per axis), so its cells are neighbours.
+struct FluidReach {
+    /// Lower corner of the grown box, m.
+    lo: DVec3,
+    /// Upper corner of the grown box, m.
+    hi: DVec3,
+    /// Periodic axes (never tested).
+    periodic: [bool; 3],
+    /// The occupancy grid, where there is one.
+    near: Option<Occupancy>,
+}
+
+/// Cells of the fluid's box holding fluid or next to a cell that does (see [`FluidReach`]).
+struct Occupancy {
+    /// Lower corner of the fluid's box, m.
+    lo: DVec3,
+    /// Cell size, m.
+    cell: f64,
+    /// Cells per axis.
+    dims: [usize; 3],
+    /// Per cell (x fastest): fluid in it or in a neighbour.
+    near: Vec<bool>,
+}
+
+impl Occupancy {
+    /// The cell of `x` (m), `None` outside the grid (or NaN).
+    #[inline]
+    fn cell(&self, x: DVec3) -> Option<usize> {
+        let mut c = [0usize; 3];
+        for a in 0..3 {
+            let t = (x[a] - self.lo[a]) / self.cell;
+            if !(t >= 0.0 && t < self.dims[a] as f64) {
+                return None;
+            }
+            c[a] = t as usize;
+        }
+        Some((c[2] * self.dims[1] + c[1]) * self.dims[0] + c[0])
+    }
+
+    /// The grid over the box `lo..hi` (m, finite) of `position` with cells of `cell` (m), or
+    /// `None` when it would have more than 1e6 cells along an axis or 2^20 in all.
+    fn new(position: &[DVec3], lo: DVec3, hi: DVec3, cell: f64) -> Option<Self> {
+        let mut dims = [0usize; 3];
+        for a in 0..3 {
+            let n = ((hi[a] - lo[a]) / cell).floor();
+            if !(n.is_finite() && (0.0..=1e6).contains(&n)) {
+                return None;
+            }
+            dims[a] = n as usize + 2;
+        }
+        if dims.iter().product::<usize>() > 1 << 20 {
+            return None;
+        }
+        let mut g = Self {
+            lo,
+            cell,
+            dims,
+            near: vec![false; dims.iter().product()],
+        };
+        let mut occupied = vec![false; g.near.len()];
+        for p in position {
+            if let Some(c) = g.cell(*p) {
+                occupied[c] = true;
+            }
+        }
+        // Dilate by one cell along each axis in turn (the 27-cell neighbourhood).
+        let strides = [1, dims[0], dims[0] * dims[1]];
+        for a in 0..3 {
+            for (c, out) in g.near.iter_mut().enumerate() {
+                let i = (c / strides[a]) % dims[a];
+                *out = occupied[c]
+                    || (i > 0 && occupied[c - strides[a]])
+                    || (i + 1 < dims[a] && occupied[c + strides[a]]);
+            }
+            occupied.copy_from_slice(&g.near);
+        }
+        Some(g)
+    }
+}
+
+impl FluidReach {
+    /// The reach of the fluid at `position` (m) for support `support` (m); NaN coordinates are
+    /// left out (such a particle is never within the support of anything), infinite ones make
+    /// the box infinite (and leave out the occupancy grid).
+    fn new(position: &[DVec3], support: f64, periodic: [bool; 3]) -> Self {
+        let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        for p in position {
+            lo = lo.min(*p);
+            hi = hi.max(*p);
+        }
+        let scale = lo.abs().max_element().max(hi.abs().max_element());
+        let grow = support + 1e-9 * (scale + support);
+        let near = if periodic.iter().any(|&p| p) || !(lo.is_finite() && hi.is_finite()) {
+            None
+        } else {
+            Occupancy::new(position, lo, hi, support * (1.0 + 1e-6))
+        };
+        Self {
+            lo: lo - grow,
+            hi: hi + grow,
+            periodic,
+            near,
+        }
+    }
+
+    /// Whether no fluid lies within the support of `x` (m) by the tests above (false for NaN).
+    #[inline]
+    fn dry(&self, x: DVec3) -> bool {
+        if (0..3).any(|a| !self.periodic[a] && (x[a] < self.lo[a] || x[a] > self.hi[a])) {
+            return true;
+        }
+        match &self.near {
+            Some(g) => g.cell(x).is_some_and(|c| !g.near[c]),
+            None => false,
+        }
+    }
+}
+
 /// Updates `pressure`, `density`, `ghost_velocity` and `ghost_phase` of an Adami wall set;
-/// `wall_grid` is the cell grid over the set's own positions.
+/// `wall_grid` is the cell grid over the set's own positions. The wet-side sums run through
+/// the AVX2 path of `wall_state_simd.rs` where the CPU has AVX2 (bit-identical results).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn extrapolate_wall_state(
     wall: &mut WallSet,
     wall_grid: &CellGrid,
@@ -91,10 +399,50 @@ pub(crate) fn extrapolate_wall_state(
     eos: &[ResolvedEos],
     phases: &[FluidPhase],
     occlusion: &Occlusion,
+    periodic: [bool; 3],
+    cache: &mut WallSumCache,
+) {
+    let simd = WallSimd::plan(kernel, occlusion, fluid.position.len(), grid);
+    extrapolate_with(
+        wall,
+        wall_grid,
+        slip,
+        fluid,
+        grid,
+        kernel,
+        gravity,
+        eos,
+        phases,
+        occlusion,
+        periodic,
+        cache,
+        simd.as_ref(),
+    );
+}
+
+/// [`extrapolate_wall_state`] with the wet-side sums from `simd`'s candidate path (`None`:
+/// the reference gather [`wet_sums_scalar`] for every particle).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn extrapolate_with(
+    wall: &mut WallSet,
+    wall_grid: &CellGrid,
+    slip: Slip,
+    fluid: &FluidView<'_>,
+    grid: &CellGrid,
+    kernel: &WendlandC2,
+    gravity: DVec3,
+    eos: &[ResolvedEos],
+    phases: &[FluidPhase],
+    occlusion: &Occlusion,
+    periodic: [bool; 3],
+    cache: &mut WallSumCache,
+    simd: Option<&WallSimd>,
 ) {
     let support = kernel.support();
+    // Wall particles far from all fluid (most of a tank's walls) skip the gathers.
+    let reach = FluidReach::new(fluid.position, support, periodic);
+    cache.validate(wall, support);
     let spacing = wall.spacing;
-    let n = wall.len();
     let (pos, nrm, depth, vel, acc, vol) = (
         &wall.position,
         &wall.normal,
@@ -103,80 +451,81 @@ pub(crate) fn extrapolate_wall_state(
         &wall.acceleration,
         &wall.volume,
     );
-    let results: Vec<(f64, f64, DVec3, u8)> = (0..n)
-        .into_par_iter()
+    wall.pressure
+        .par_iter_mut()
+        .zip(wall.density.par_iter_mut())
+        .zip(wall.ghost_velocity.par_iter_mut())
+        .zip(wall.ghost_phase.par_iter_mut())
+        .zip(cache.value.par_iter_mut())
+        .enumerate()
         .with_min_len(256)
-        .map(|w| {
-            let xw = pos[w];
-            let (mut sw, mut sp, mut sv) = (0.0, 0.0, DVec3::ZERO);
-            let mut srr = DVec3::ZERO;
-            let (mut best_r2, mut best_phase) = (f64::INFINITY, 0u8);
-            // Wet side: the fluid particle lies in front of this particle's surface point
-            // (x_f - anchor = -d - n depth); thin walls: fluid seen through another face does
-            // not count.
-            let wet = |f: usize, d: DVec3| {
-                -d.dot(nrm[w]) - depth[w] > 0.0 && !occlusion.blocks_wall(f, -d, nrm[w], depth[w])
-            };
-            grid.for_each_within(fluid.position, xw, support, |f, d, r2| {
-                if !wet(f, d) {
+        .for_each_init(
+            Scratch::default,
+            |list, (w, ((((p_out, rho_out), g_out), ph_out), slot))| {
+                let (xw, nw, dw) = (pos[w], nrm[w], depth[w]);
+                let sums = match simd {
+                    _ if reach.dry(xw) => WetSums::default(),
+                    Some(s) => {
+                        s.wet_sums(fluid, grid, kernel, occlusion, &pos[w], &nrm[w], dw, list)
+                    }
+                    None => wet_sums_scalar(fluid, grid, kernel, occlusion, xw, nw, dw),
+                };
+                let WetSums {
+                    sw,
+                    sp,
+                    srr,
+                    sv,
+                    best_phase,
+                    ..
+                } = sums;
+                if sw <= 0.0 {
+                    *p_out = 0.0;
+                    *rho_out = phases[0].rest_density;
+                    *g_out = vel[w];
+                    *ph_out = 0;
                     return;
                 }
-                let wgt = kernel.value(r2.sqrt());
-                sw += wgt;
-                sp += fluid.pressure[f] * wgt;
-                srr += d * (fluid.density[f] * wgt);
-                sv += fluid.velocity[f] * wgt;
-                if r2 < best_r2 {
-                    best_r2 = r2;
-                    best_phase = fluid.phase[f];
+                let ph = best_phase as usize;
+                let hydro = (gravity - acc[w]).dot(srr);
+                // Only a particle above its fluid (negative hydrostatic term) can stand beside air
+                // over a free surface; below or level with it Adami's state is kept (and the two
+                // Shepard sums of the wet fraction are not needed).
+                let phi = if hydro < 0.0 {
+                    // Wet fraction beside the surface point. The wet-side test is the one of this
+                    // particle (relative to x_w: x_f - x_w = (x_m - x_w) - d_m).
+                    let xm = xw + (dw + 0.5 * spacing) * nw;
+                    let s_fluid = match simd {
+                        Some(s) => s.fluid_sum(
+                            fluid, grid, kernel, occlusion, &pos[w], xm, &nrm[w], dw, list,
+                        ),
+                        None => fluid_sum_scalar(fluid, grid, kernel, occlusion, xw, xm, nw, dw),
+                    };
+                    // The boundary sum: geometry only, cached (see `WallSumCache`).
+                    let s_wall = *slot.get_or_insert_with(|| {
+                        let mut s_wall = 0.0;
+                        wall_grid.for_each_within(pos, xm, support, |b, _, r2| {
+                            s_wall += vol[b] * kernel.value(r2.sqrt());
+                        });
+                        s_wall
+                    });
+                    wet_fraction(s_fluid, s_wall)
+                } else {
+                    1.0
+                };
+                let mut p = (sp + hydro) / sw;
+                if let Some(floor) = phases[ph].pressure_floor {
+                    p = p.max(floor);
                 }
-            });
-            if sw <= 0.0 {
-                let rho0 = phases[0].rest_density;
-                return (0.0, rho0, vel[w], 0u8);
-            }
-            let ph = best_phase as usize;
-            let hydro = (gravity - acc[w]).dot(srr);
-            // Only a particle above its fluid (negative hydrostatic term) can stand beside air
-            // over a free surface; below or level with it Adami's state is kept (and the two
-            // Shepard sums of the wet fraction are not needed).
-            let phi = if hydro < 0.0 {
-                // Wet fraction beside the surface point. The wet-side test is the one of this
-                // particle (relative to x_w: x_f - x_w = (x_m - x_w) - d_m).
-                let xm = xw + (depth[w] + 0.5 * spacing) * nrm[w];
-                let mut s_fluid = 0.0;
-                grid.for_each_within(fluid.position, xm, support, |f, dm, r2| {
-                    let d = dm - (xm - xw);
-                    if wet(f, d) {
-                        s_fluid += fluid.mass[f] / fluid.density[f] * kernel.value(r2.sqrt());
-                    }
-                });
-                let mut s_wall = 0.0;
-                wall_grid.for_each_within(pos, xm, support, |b, _, r2| {
-                    s_wall += vol[b] * kernel.value(r2.sqrt());
-                });
-                wet_fraction(s_fluid, s_wall)
-            } else {
-                1.0
-            };
-            let mut p = (sp + hydro) / sw;
-            if let Some(floor) = phases[ph].pressure_floor {
-                p = p.max(floor);
-            }
-            let rho = eos[ph].density(p);
-            let ghost = match slip {
-                Slip::NoSlip => 2.0 * vel[w] - sv / sw,
-                Slip::FreeSlip => vel[w],
-            };
-            (phi * phi * p, phi * rho, ghost, best_phase)
-        })
-        .collect();
-    for (w, (p, rho, g, ph)) in results.into_iter().enumerate() {
-        wall.pressure[w] = p;
-        wall.density[w] = rho;
-        wall.ghost_velocity[w] = g;
-        wall.ghost_phase[w] = ph;
-    }
+                let rho = eos[ph].density(p);
+                *g_out = match slip {
+                    Slip::NoSlip => 2.0 * vel[w] - sv / sw,
+                    Slip::FreeSlip => vel[w],
+                };
+                *p_out = phi * phi * p;
+                *rho_out = phi * rho;
+                *ph_out = best_phase;
+            },
+        );
 }
 
 #[cfg(test)]
@@ -218,5 +567,52 @@ mod tests {
         // No fluid-side room: the particle counts fully.
         assert_eq!(wet_fraction(0.0, 0.9), 1.0);
         assert_eq!(wet_fraction(0.0, f64::NAN), 1.0);
+    }
+
+    #[test]
+    fn dry_points_have_no_fluid_within_the_support() {
+        // An L-shaped cloud (a column and a floor layer) and query points around it, on and
+        // near cell edges: every point called dry has no fluid particle closer than the
+        // support, and points far from the cloud inside its bounding box are called dry.
+        let mut s = 12345u64;
+        let mut rnd = move || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut fluid = Vec::new();
+        for _ in 0..2000 {
+            fluid.push(DVec3::new(rnd() * 0.3, rnd(), rnd() * 0.6));
+            fluid.push(DVec3::new(rnd() * 1.2, rnd(), rnd() * 0.1));
+        }
+        let support = 0.12;
+        let reach = FluidReach::new(&fluid, support, [false; 3]);
+        assert!(reach.near.is_some());
+        let (mut dry, mut inside_dry) = (0, 0);
+        for k in 0..20000 {
+            let mut x = DVec3::new(rnd() * 1.6 - 0.2, rnd() * 1.4 - 0.2, rnd() * 1.0 - 0.2);
+            if k % 3 == 0 {
+                // Exactly one support away from a fluid particle along an axis.
+                let f = fluid[k % fluid.len()];
+                x = f + [DVec3::X, DVec3::Y, DVec3::Z][k % 9 / 3] * support;
+            }
+            if reach.dry(x) {
+                dry += 1;
+                let inside = x.cmpge(DVec3::ZERO).all() && x.cmple(DVec3::new(1.2, 1.0, 0.6)).all();
+                inside_dry += usize::from(inside);
+                let nearest = fluid
+                    .iter()
+                    .map(|f| (x - *f).length())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(nearest >= support, "{x}: fluid at {nearest}");
+            }
+        }
+        assert!(dry > 3000 && inside_dry > 1000, "{dry} {inside_dry}");
+        // Periodic axes: the box test skips them, the occupancy grid is off.
+        let periodic = FluidReach::new(&fluid, support, [true, false, false]);
+        assert!(periodic.near.is_none());
+        assert!(!periodic.dry(DVec3::new(5.0, 0.5, 0.05)));
+        assert!(!reach.dry(DVec3::NAN));
     }
 }
