@@ -153,7 +153,7 @@ enum Diffusion {
 pub(crate) struct FluidSimd {
     /// Set only by [`FluidSimd::plan`] after the run-time check: the CPU has AVX and AVX2.
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-    avx2: bool,
+    avx2: Option<Avx2>,
     diffusion: Diffusion,
     /// Laminar (Morris) term present: mu_i + mu_j > 0.
     viscous: bool,
@@ -200,14 +200,39 @@ fn kernel_constants(kernel: &WendlandC2) -> Option<(f64, f64)> {
 }
 
 /// Proof that this CPU has AVX and AVX2: only [`Avx2::detect`] makes one, so a function that
-/// takes it may call `#[target_feature(enable = "avx,avx2")]` code.
+/// takes it may call `#[target_feature(enable = "avx,avx2")]` code; `wide` is set only where
+/// the CPU also has AVX-512F and AVX-512VL (the candidate scan then tests eight slots at a
+/// time, `#[target_feature(enable = "avx,avx2,avx512f,avx512vl")]`).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Avx2(());
+pub(crate) struct Avx2 {
+    wide: bool,
+}
 
 impl Avx2 {
     /// `Some` where the CPU reports AVX and AVX2 at run time (check once per pass, not per pair).
     pub(crate) fn detect() -> Option<Self> {
-        avx2_detected().then_some(Self(()))
+        avx2_detected().then(|| Self {
+            wide: avx512_detected(),
+        })
+    }
+
+    /// The same proof with the eight-slot scan turned off (tests compare the two scans).
+    #[cfg(test)]
+    fn narrow(self) -> Self {
+        Self { wide: false }
+    }
+}
+
+/// Whether this CPU has AVX-512F and AVX-512VL.
+fn avx512_detected() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -227,8 +252,11 @@ impl FluidSimd {
     /// The kernel's constants for this pass, or `None` (scalar path) when the CPU lacks AVX2
     /// or the settings are not served (see [`FluidSimd::for_settings`]).
     pub(crate) fn plan(ctx: &PairContext) -> Option<Self> {
-        Avx2::detect()?;
-        Self::for_settings(ctx).map(|s| Self { avx2: true, ..s })
+        let avx2 = Avx2::detect()?;
+        Self::for_settings(ctx).map(|s| Self {
+            avx2: Some(avx2),
+            ..s
+        })
     }
 
     /// The constants for supported settings: a single phase, continuity density, diffusion
@@ -250,7 +278,7 @@ impl FluidSimd {
         // Every constant below is the prefix the scalar code evaluates left to right.
         let alpha = 0.5 * (ci.alpha + ci.alpha);
         Some(Self {
-            avx2: false,
+            avx2: None,
             diffusion,
             viscous: ci.mu > 0.0,
             artificial: alpha != 0.0,
@@ -276,8 +304,7 @@ impl FluidSimd {
         cand: &mut Candidates,
         blocked: impl FnMut(usize, DVec3) -> bool,
     ) {
-        let avx2 = self.avx2.then_some(Avx2(()));
-        collect_candidates(avx2, grid, q, radius, first, cand, blocked);
+        collect_candidates(self.avx2, grid, q, radius, first, cand, blocked);
     }
 
     /// [`collect_candidates`] for a gather with nothing to reject (no occluders): the same
@@ -291,7 +318,7 @@ impl FluidSimd {
         first: usize,
         cand: &mut Candidates,
     ) {
-        scan(self.avx2.then_some(Avx2(())), grid, q, radius, first, cand);
+        scan(self.avx2, grid, q, radius, first, cand);
     }
 
     /// Evaluates the candidates `cand` of fluid particle i (its data `me`, phase constants
@@ -313,8 +340,8 @@ impl FluidSimd {
         #[allow(unused_mut)]
         let mut done = 0;
         #[cfg(target_arch = "x86_64")]
-        if self.avx2 {
-            // SAFETY: `avx2` is true only when `plan` found AVX and AVX2 on this CPU.
+        if self.avx2.is_some() {
+            // SAFETY: `avx2` holds an `Avx2` token, which only `Avx2::detect` makes.
             done = unsafe { avx2::fluid_pairs(self, ctx, me, cand, out, acc, touched) };
         }
         scalar_pairs(ctx, i, me, ci, cand, done, out, acc, touched);
@@ -353,9 +380,15 @@ fn scan(
 ) {
     cand.clear();
     #[cfg(target_arch = "x86_64")]
-    if avx2.is_some() {
-        // SAFETY: an `Avx2` token exists only where `Avx2::detect` found AVX and AVX2.
-        unsafe { avx2::collect(grid, q, radius, first, cand) };
+    if let Some(t) = avx2 {
+        if t.wide {
+            // SAFETY: `wide` is set only where `Avx2::detect` found AVX-512F and AVX-512VL
+            // besides AVX and AVX2.
+            unsafe { avx512::collect(grid, q, radius, first, cand) };
+        } else {
+            // SAFETY: an `Avx2` token exists only where `Avx2::detect` found AVX and AVX2.
+            unsafe { avx2::collect(grid, q, radius, first, cand) };
+        }
         return;
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -364,6 +397,164 @@ fn scan(
     grid.for_each_range_from(q, radius, first, |qs, s, e| {
         scalar_scan(pos, qs, s, e, r2max, cand);
     });
+}
+
+/// The candidate walk of the vector scans: the query's cells ([`CellGrid::for_each_range_from`]),
+/// runs of consecutive slot ranges with the same shift merged, `run(qs, s, e)` per run.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn walk(
+    grid: &CellGrid,
+    q: DVec3,
+    radius: f64,
+    first: usize,
+    mut run: impl FnMut(DVec3, usize, usize),
+) {
+    let same = |a: DVec3, b: DVec3| {
+        a.x.to_bits() == b.x.to_bits()
+            && a.y.to_bits() == b.y.to_bits()
+            && a.z.to_bits() == b.z.to_bits()
+    };
+    let mut pending: Option<(DVec3, usize, usize)> = None;
+    grid.for_each_range_from(q, radius, first, |qs, s, e| {
+        if s >= e {
+            return;
+        }
+        match &mut pending {
+            Some((pq, _, pe)) if *pe == s && same(*pq, qs) => *pe = e,
+            _ => {
+                if let Some((pq, ps, pe)) = pending.replace((qs, s, e)) {
+                    run(pq, ps, pe);
+                }
+            }
+        }
+    });
+    if let Some((pq, ps, pe)) = pending {
+        run(pq, ps, pe);
+    }
+}
+
+/// The candidate scan eight slots at a time with AVX-512 (masked compares and compressed
+/// lanes: no packing table, no per-slot branch), the same IEEE operations per lane as
+/// [`scalar_scan`] and the AVX2 scan, so the same candidates with the same bits in the same
+/// order.
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::{Candidates, scalar_scan, walk};
+    use crate::cell_grid::CellGrid;
+    use core::arch::x86_64::*;
+    use glam::DVec3;
+
+    /// Slots per group.
+    const WIDE: usize = 8;
+
+    /// [`super::avx2::collect`] with the eight-slot [`run`].
+    ///
+    /// # Safety
+    /// The CPU must have AVX, AVX2, AVX-512F and AVX-512VL.
+    #[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
+    pub(super) unsafe fn collect(
+        grid: &CellGrid,
+        q: DVec3,
+        radius: f64,
+        first: usize,
+        cand: &mut Candidates,
+    ) {
+        let (r2max, pos) = (radius * radius, grid.sorted_positions());
+        walk(grid, q, radius, first, |qs, s, e| {
+            run(pos, qs, s, e, r2max, cand)
+        });
+    }
+
+    /// Slots `s..e`: `d = qs - x_k`, `r2 = (dx dx + dy dy) + dz dz`, kept where
+    /// `r2 < r2max && r2 > 0`, appended in slot order: the kept lanes compressed to the front,
+    /// all eight stored, the list grown by their number.
+    #[inline]
+    #[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
+    fn run(pos: &[DVec3], qs: DVec3, s: usize, e: usize, r2max: f64, cand: &mut Candidates) {
+        let (qx, qy, qz) = (
+            _mm512_set1_pd(qs.x),
+            _mm512_set1_pd(qs.y),
+            _mm512_set1_pd(qs.z),
+        );
+        let (r2m, zero) = (_mm512_set1_pd(r2max), _mm512_setzero_pd());
+        // x, y and z of eight DVec3 (24 f64 in three vectors a, b, c): the first six or five
+        // from a and b, the rest from c.
+        let ix = (
+            _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0),
+            _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13),
+        );
+        let iy = (
+            _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0),
+            _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14),
+        );
+        let iz = (
+            _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0),
+            _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15),
+        );
+        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        cand.reserve(e - s + WIDE);
+        let mut n = cand.n;
+        let mut k = s;
+        while k < e {
+            if k + WIDE > pos.len() {
+                cand.n = n;
+                scalar_scan(pos, qs, k, e, r2max, cand);
+                return;
+            }
+            let block = &pos[k..k + WIDE];
+            let p = block.as_ptr() as *const f64;
+            // SAFETY: `block` is a bounds-checked subslice of eight DVec3, 24 f64 in a row
+            // (DVec3 is three f64, asserted at the top of the file); the three unaligned
+            // 64-byte loads read f64 offsets 0..24 from its start.
+            let (a, b, c) = unsafe {
+                (
+                    _mm512_loadu_pd(p),
+                    _mm512_loadu_pd(p.add(8)),
+                    _mm512_loadu_pd(p.add(16)),
+                )
+            };
+            let pick = |i: (__m512i, __m512i)| {
+                _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, i.0, b), i.1, c)
+            };
+            let d = [
+                _mm512_sub_pd(qx, pick(ix)),
+                _mm512_sub_pd(qy, pick(iy)),
+                _mm512_sub_pd(qz, pick(iz)),
+            ];
+            let r2 = _mm512_add_pd(
+                _mm512_add_pd(_mm512_mul_pd(d[0], d[0]), _mm512_mul_pd(d[1], d[1])),
+                _mm512_mul_pd(d[2], d[2]),
+            );
+            let mut m = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(r2, r2m)
+                & _mm512_cmp_pd_mask::<_CMP_GT_OQ>(r2, zero);
+            if e - k < WIDE {
+                m &= ((1u32 << (e - k)) - 1) as u8;
+            }
+            let slots = _mm256_add_epi32(_mm256_set1_epi32(k as i32), lane);
+            let dx = &mut cand.dx[n..n + WIDE];
+            let dy = &mut cand.dy[n..n + WIDE];
+            let dz = &mut cand.dz[n..n + WIDE];
+            let rr = &mut cand.r2[n..n + WIDE];
+            let sl = &mut cand.slot[n..n + WIDE];
+            // The kept lanes compressed to the front in registers (a compressing store to
+            // memory is several times slower on Intel cores), then all eight stored.
+            // SAFETY: each destination is a bounds-checked subslice of eight entries (the
+            // storage is `WIDE` longer than the list after `reserve`): the unaligned 64- and
+            // 32-byte stores stay inside it.
+            unsafe {
+                _mm512_storeu_pd(dx.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[0]));
+                _mm512_storeu_pd(dy.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[1]));
+                _mm512_storeu_pd(dz.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[2]));
+                _mm512_storeu_pd(rr.as_mut_ptr(), _mm512_maskz_compress_pd(m, r2));
+                let sl = sl.as_mut_ptr() as *mut __m256i;
+                _mm256_storeu_si256(sl, _mm256_maskz_compress_epi32(m, slots));
+            }
+            n += m.count_ones() as usize;
+            k += WIDE;
+        }
+        cand.n = n;
+    }
 }
 
 /// The scalar candidate test of `CellGrid::visit` and `ChunkOut::fill` on slots `s..e` of the
@@ -437,7 +628,7 @@ pub(crate) fn scalar_pairs(
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod avx2 {
-    use super::{Candidates, Diffusion, FluidSimd, LANES, PACK, scalar_scan};
+    use super::{Candidates, Diffusion, FluidSimd, LANES, PACK, scalar_scan, walk};
     use crate::cell_grid::CellGrid;
     use crate::fluid_rates::{PairContext, PairData, Rates};
     use crate::pair_once::FluidShare;
@@ -520,30 +711,10 @@ pub(crate) mod avx2 {
         first: usize,
         cand: &mut Candidates,
     ) {
-        let r2max = radius * radius;
-        let pos = grid.sorted_positions();
-        let same = |a: DVec3, b: DVec3| {
-            a.x.to_bits() == b.x.to_bits()
-                && a.y.to_bits() == b.y.to_bits()
-                && a.z.to_bits() == b.z.to_bits()
-        };
-        let mut pending: Option<(DVec3, usize, usize)> = None;
-        grid.for_each_range_from(q, radius, first, |qs, s, e| {
-            if s >= e {
-                return;
-            }
-            match &mut pending {
-                Some((pq, _, pe)) if *pe == s && same(*pq, qs) => *pe = e,
-                _ => {
-                    if let Some((pq, ps, pe)) = pending.replace((qs, s, e)) {
-                        run(pos, pq, ps, pe, r2max, cand);
-                    }
-                }
-            }
+        let (r2max, pos) = (radius * radius, grid.sorted_positions());
+        walk(grid, q, radius, first, |qs, s, e| {
+            run(pos, qs, s, e, r2max, cand)
         });
-        if let Some((pq, ps, pe)) = pending {
-            run(pos, pq, ps, pe, r2max, cand);
-        }
     }
 
     /// [`scalar_scan`] four slots at a time: `d = qs - x_k`, `r2 = (dx dx + dy dy) + dz dz`,
@@ -875,6 +1046,7 @@ pub(crate) mod avx2 {
 
 #[cfg(test)]
 mod tests {
+    use super::{Avx2, collect_candidates};
     use super::{Candidates, FluidSimd, avx2_detected, scalar_pairs};
     use crate::fluid_rates::Rates;
     use crate::pair_once::{FluidShare, PairOnceScratch, evaluate_with};
@@ -1165,6 +1337,51 @@ mod tests {
             }
         }
         assert!(total > 10_000, "candidates {total}");
+    }
+
+    #[test]
+    fn eight_slot_scan_matches_the_four_slot_and_scalar_scans() {
+        // The AVX-512 scan (where the CPU has it), the AVX2 scan and the scalar scan give the
+        // same candidates with the same bits in the same order, from every slot's half-stencil
+        // query and full query, on bounded and periodic grids with doubled points (r2 = 0)
+        // and runs of every length (short rows, the tail of the slot array).
+        let mut rnd = lcg(91);
+        let (min, max) = (DVec3::ZERO, DVec3::new(1.0, 0.7, 0.5));
+        let mut pts: Vec<DVec3> = (0..900)
+            .map(|_| (DVec3::new(rnd(), rnd(), rnd()) + 0.5) * max)
+            .collect();
+        pts.extend_from_within(..30);
+        let radius = 0.12;
+        let scans = [None, Avx2::detect().map(Avx2::narrow), Avx2::detect()];
+        let mut compared = 0;
+        for periodic in [[false; 3], [true, false, false], [true; 3]] {
+            let mut grid = crate::cell_grid::CellGrid::default();
+            grid.rebuild(min, max, radius, periodic, &pts);
+            let listed = |t: Option<Avx2>, q: DVec3, first: usize| {
+                let mut c = Candidates::default();
+                collect_candidates(t, &grid, q, radius, first, &mut c, |_, _| false);
+                (0..c.len())
+                    .map(|k| {
+                        let b = [c.dx[k], c.dy[k], c.dz[k], c.r2[k]].map(f64::to_bits);
+                        (c.slot[k], c.index[k], b)
+                    })
+                    .collect::<Vec<_>>()
+            };
+            for k in 0..pts.len() {
+                let q = pts[grid.cell_order()[k] as usize];
+                for first in [0, k + 1] {
+                    let want = listed(None, q, first);
+                    for t in &scans[1..] {
+                        assert_eq!(listed(*t, q, first), want, "{periodic:?} slot {k}");
+                        compared += usize::from(t.is_some());
+                    }
+                }
+            }
+        }
+        // Without AVX2 only the scalar scan runs (nothing to compare).
+        if Avx2::detect().is_some() {
+            assert!(compared > 5000, "{compared}");
+        }
     }
 
     #[test]
