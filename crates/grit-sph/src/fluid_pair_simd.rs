@@ -216,9 +216,14 @@ impl Avx2 {
         })
     }
 
-    /// The same proof with the eight-slot scan turned off (tests compare the two scans).
+    /// Whether the CPU also has AVX-512F and AVX-512VL (set only by [`Avx2::detect`]).
+    pub(crate) fn wide(self) -> bool {
+        self.wide
+    }
+
+    /// The same proof with the eight-slot scans turned off (tests compare the scans).
     #[cfg(test)]
-    fn narrow(self) -> Self {
+    pub(crate) fn narrow(self) -> Self {
         Self { wide: false }
     }
 }

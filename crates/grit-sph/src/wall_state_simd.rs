@@ -43,9 +43,9 @@ use glam::DVec3;
 /// The AVX2 gathers for one kernel; exists only where the CPU has AVX2 (an [`Avx2`] token).
 #[derive(Debug, Clone)]
 pub(crate) struct WallSimd {
-    /// Proof of AVX and AVX2 (from `Avx2::detect`): held, never read, so that a `WallSimd`
-    /// exists only where the AVX2 code may run.
-    #[allow(dead_code)]
+    /// Proof of AVX and AVX2 (from `Avx2::detect`), so that a `WallSimd` exists only where
+    /// the AVX2 code may run; its `wide()` picks the AVX-512 scan.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     avx2: Avx2,
     /// Kernel normalisation `21 / (16 pi h^3)`, 1/m^3, as `WendlandC2::new` computes it.
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
@@ -498,7 +498,22 @@ mod avx2 {
         let order = grid.cell_order();
         let (list, cand) = (&mut scratch.ranges, &mut scratch.cand);
         list.fill(grid, *xw, s.support);
-        scan(&c, &s.xyz, list, DVec3::ZERO, *n, depth, cand);
+        if s.avx2.wide() {
+            // SAFETY: `wide()` is true only where `Avx2::detect` found AVX-512F and AVX-512VL.
+            unsafe {
+                super::avx512::scan(
+                    &s.xyz,
+                    list,
+                    DVec3::ZERO,
+                    *n,
+                    depth,
+                    cand,
+                    s.support * s.support,
+                )
+            };
+        } else {
+            scan(&c, &s.xyz, list, DVec3::ZERO, *n, depth, cand);
+        }
         let mut out = WetSums::default();
         let mut acc1 = _mm256_setzero_pd();
         let mut acc2 = _mm256_setzero_pd();
@@ -604,7 +619,22 @@ mod avx2 {
         let (list, cand) = (&mut scratch.ranges, &mut scratch.cand);
         list.fill(grid, xm, s.support);
         // The wet-side test of the wall particle: w = d_m - (x_m - x_w).
-        scan(&c, &s.xyz, list, xm - *xw, *n, depth, cand);
+        if s.avx2.wide() {
+            // SAFETY: `wide()` is true only where `Avx2::detect` found AVX-512F and AVX-512VL.
+            unsafe {
+                super::avx512::scan(
+                    &s.xyz,
+                    list,
+                    xm - *xw,
+                    *n,
+                    depth,
+                    cand,
+                    s.support * s.support,
+                )
+            };
+        } else {
+            scan(&c, &s.xyz, list, xm - *xw, *n, depth, cand);
+        }
         let mut sum = 0.0;
         let groups = cand.n / LANES;
         for g in 0..groups {
@@ -638,6 +668,138 @@ mod avx2 {
             }
         }
         sum
+    }
+}
+
+/// The wet-side candidate scan of the gathers eight slots at a time with AVX-512 (masked
+/// compares, the kept lanes compressed in registers): the same IEEE operations per lane as the
+/// AVX2 scan (`avx2::scan`), so the same candidates with the same bits in the same order.
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::RangeList;
+    use crate::fluid_pair_simd::Candidates;
+    use core::arch::x86_64::*;
+    use glam::DVec3;
+
+    /// Slots per group.
+    const WIDE: usize = 8;
+
+    /// The slots of `list` (ranges of the fluid grid's cell-ordered coordinates `xyz`, m)
+    /// within the support (`r2 < r2max`, m^2) that lie on the wet side of the wall particle
+    /// with normal `n` and `depth` (m): `-(w . n) - depth > 0` with `w = (q_s - x_k) - off`
+    /// (m), stored as `dx, dy, dz`.
+    ///
+    /// # Safety
+    /// The CPU must have AVX, AVX2, AVX-512F and AVX-512VL.
+    #[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
+    pub(super) unsafe fn scan(
+        xyz: &[Vec<f64>; 3],
+        list: &RangeList,
+        off: DVec3,
+        n: DVec3,
+        depth: f64,
+        cand: &mut Candidates,
+        r2max: f64,
+    ) {
+        cand.n = 0;
+        let offv = [
+            _mm512_set1_pd(off.x),
+            _mm512_set1_pd(off.y),
+            _mm512_set1_pd(off.z),
+        ];
+        let nv = [
+            _mm512_set1_pd(n.x),
+            _mm512_set1_pd(n.y),
+            _mm512_set1_pd(n.z),
+        ];
+        let (r2m, dep, zero) = (
+            _mm512_set1_pd(r2max),
+            _mm512_set1_pd(depth),
+            _mm512_setzero_pd(),
+        );
+        let lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+        let len = xyz[0].len().min(xyz[1].len()).min(xyz[2].len());
+        let load = |v: &[f64], k: usize| {
+            let s = &v[k..k + WIDE];
+            // SAFETY: `s` is a bounds-checked subslice of eight f64 (unaligned load).
+            unsafe { _mm512_loadu_pd(s.as_ptr()) }
+        };
+        let dot = |a: [__m512d; 3], b: [__m512d; 3]| {
+            _mm512_add_pd(
+                _mm512_add_pd(_mm512_mul_pd(a[0], b[0]), _mm512_mul_pd(a[1], b[1])),
+                _mm512_mul_pd(a[2], b[2]),
+            )
+        };
+        for &(qs, start, end) in &list.items {
+            let q = [
+                _mm512_set1_pd(qs.x),
+                _mm512_set1_pd(qs.y),
+                _mm512_set1_pd(qs.z),
+            ];
+            cand.reserve(end - start + WIDE);
+            let mut k = start;
+            while k < end {
+                if k + WIDE > len {
+                    for l in k..end {
+                        let d = qs - DVec3::new(xyz[0][l], xyz[1][l], xyz[2][l]);
+                        let r2 = d.length_squared();
+                        let w = d - off;
+                        if r2 < r2max && -w.dot(n) - depth > 0.0 {
+                            let i = cand.n;
+                            cand.slot[i] = l as u32;
+                            (cand.dx[i], cand.dy[i], cand.dz[i]) = (w.x, w.y, w.z);
+                            cand.r2[i] = r2;
+                            cand.n += 1;
+                        }
+                    }
+                    break;
+                }
+                let d = [
+                    _mm512_sub_pd(q[0], load(&xyz[0], k)),
+                    _mm512_sub_pd(q[1], load(&xyz[1], k)),
+                    _mm512_sub_pd(q[2], load(&xyz[2], k)),
+                ];
+                let r2 = dot(d, d);
+                let w = [
+                    _mm512_sub_pd(d[0], offv[0]),
+                    _mm512_sub_pd(d[1], offv[1]),
+                    _mm512_sub_pd(d[2], offv[2]),
+                ];
+                // -(w . n) - depth > 0, the negation as a sign flip (as the AVX2 scan).
+                let side = _mm512_sub_pd(
+                    _mm512_castsi512_pd(_mm512_xor_si512(
+                        _mm512_castpd_si512(dot(w, nv)),
+                        _mm512_set1_epi64(i64::MIN),
+                    )),
+                    dep,
+                );
+                let mut m = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(r2, r2m)
+                    & _mm512_cmp_pd_mask::<_CMP_GT_OQ>(side, zero);
+                if end - k < WIDE {
+                    m &= ((1u32 << (end - k)) - 1) as u8;
+                }
+                let i = cand.n;
+                let slots = _mm256_add_epi32(_mm256_set1_epi32(k as i32), lane);
+                let dx = &mut cand.dx[i..i + WIDE];
+                let dy = &mut cand.dy[i..i + WIDE];
+                let dz = &mut cand.dz[i..i + WIDE];
+                let rr = &mut cand.r2[i..i + WIDE];
+                let sl = &mut cand.slot[i..i + WIDE];
+                // SAFETY: each destination is a bounds-checked subslice of eight entries (the
+                // storage is `WIDE` longer than the list after `reserve`): the unaligned 64-
+                // and 32-byte stores stay inside it.
+                unsafe {
+                    _mm512_storeu_pd(dx.as_mut_ptr(), _mm512_maskz_compress_pd(m, w[0]));
+                    _mm512_storeu_pd(dy.as_mut_ptr(), _mm512_maskz_compress_pd(m, w[1]));
+                    _mm512_storeu_pd(dz.as_mut_ptr(), _mm512_maskz_compress_pd(m, w[2]));
+                    _mm512_storeu_pd(rr.as_mut_ptr(), _mm512_maskz_compress_pd(m, r2));
+                    let sl = sl.as_mut_ptr() as *mut __m256i;
+                    _mm256_storeu_si256(sl, _mm256_maskz_compress_epi32(m, slots));
+                }
+                cand.n += m.count_ones() as usize;
+                k += WIDE;
+            }
+        }
     }
 }
 
@@ -715,10 +877,13 @@ mod tests {
         let occlusion = Occlusion::default();
         let mut list = Scratch::default();
         let (mut passed, mut total) = (0usize, 0usize);
-        for periodic in [[false; 3], [true, false, false], [true; 3]] {
+        // The four-slot scan and (where the CPU has AVX-512) the eight-slot one.
+        let periodics = [[false; 3], [true, false, false], [true; 3]];
+        let runs = periodics.map(|p| [(p, avx2.narrow()), (p, avx2)]);
+        for (periodic, token) in runs.into_iter().flatten() {
             let mut grid = CellGrid::default();
             grid.rebuild(min, max, support, periodic, &pos);
-            let simd = WallSimd::with(avx2, &kernel, &occlusion, n, &grid).unwrap();
+            let simd = WallSimd::with(token, &kernel, &occlusion, n, &grid).unwrap();
             for k in 0..600 {
                 let nrm = DVec3::new(rnd(), rnd(), rnd()).normalize();
                 let depth = match k % 3 {
