@@ -687,21 +687,31 @@ impl SphSolver {
         let n = fluid.len();
         let half = 0.5 * dt;
         let summation = self.settings.density == DensityMethod::Summation;
-        self.half_velocity.clear();
-        self.half_density.clear();
-        self.half_energy.clear();
-        for i in 0..n {
-            let e = extra_acceleration.map(|x| x[i]).unwrap_or(DVec3::ZERO);
-            let a = fluid.acceleration[i] + g + e;
-            let vh = fluid.velocity[i] + a * half;
-            let rh = fluid.density[i] + fluid.density_rate[i] * half;
-            let eh = fluid.energy[i] + fluid.energy_rate[i] * half;
-            self.half_velocity.push(vh);
-            self.half_density.push(rh);
-            self.half_energy.push(eh);
+        let extra = |i: usize| extra_acceleration.map(|x| x[i]).unwrap_or(DVec3::ZERO);
+        {
+            let f = &*fluid;
+            self.half_velocity.clear();
+            self.half_velocity
+                .par_extend((0..n).into_par_iter().map(|i| {
+                    let a = f.acceleration[i] + g + extra(i);
+                    f.velocity[i] + a * half
+                }));
+            self.half_density.clear();
+            self.half_density.par_extend(
+                (0..n)
+                    .into_par_iter()
+                    .map(|i| f.density[i] + f.density_rate[i] * half),
+            );
+            self.half_energy.clear();
+            self.half_energy.par_extend(
+                (0..n)
+                    .into_par_iter()
+                    .map(|i| f.energy[i] + f.energy_rate[i] * half),
+            );
         }
-        // Drift with the no-penetration guard.
-        let mut guarded = 0;
+        // Drift with the no-penetration guard, in fixed chunks of particles (each particle's
+        // drift depends on itself and the walls only; the guard's hits are booked in particle
+        // order below, so nothing depends on the thread count).
         let d = self.settings.domain;
         self.build_wall_grids(walls);
         let radius = self.kernel.support();
@@ -709,54 +719,91 @@ impl SphSolver {
             .iter()
             .map(|w| w.velocity.iter().any(|v| *v != DVec3::ZERO))
             .collect();
-        // The guard's impulses (triangle, N s) per wall, in particle order (wall_guard.rs).
-        let mut guard_impulse: Vec<Vec<(u32, DVec3)>> = vec![Vec::new(); walls.len()];
-        for i in 0..n {
-            let from = fluid.position[i];
-            let mut to = from + self.half_velocity[i] * dt;
-            let walls_here = walls
-                .iter()
-                .zip(&self.wall_grids)
-                .zip(&self.surface_grids)
-                .zip(&moving);
-            for (s, (((wall, grid), surface), &moving)) in walls_here.enumerate() {
-                // Moving walls: drift relative to the wall (moving_wall_guard.rs).
-                let hit = if moving {
-                    first_moving_crossing(wall, grid, from, to, dt, radius).map(|c| {
-                        let k = nearest_surface_sample(wall, surface, c.position, radius);
-                        (c.position, c.normal, c.wall_velocity, k)
-                    })
-                } else {
-                    let list = Some((grid, &self.wall_lists, s, i, fluid.id[i]));
-                    let samples = Samples { surface, list };
-                    first_crossing(wall, samples, from, to, radius)
-                        .map(|c| (c.point, c.normal, DVec3::ZERO, Some(c.sample)))
-                };
-                if let Some((p, nrm, vw, sample)) = hit {
-                    to = p;
-                    let vn = (self.half_velocity[i] - vw).dot(nrm);
-                    if vn < 0.0 {
-                        self.half_velocity[i] -= nrm * vn;
-                        if let Some(k) = sample {
-                            guard_impulse[s].push((wall.triangle[k], nrm * (fluid.mass[i] * vn)));
+        const DRIFT_CHUNK: usize = 256;
+        let (grids, surfaces, lists) = (&self.wall_grids, &self.surface_grids, &self.wall_lists);
+        let (ids, masses) = (&fluid.id, &fluid.mass);
+        let walls_ro: &[WallSet] = walls;
+        let chunks: Vec<GuardHits> = self
+            .half_velocity
+            .par_chunks_mut(DRIFT_CHUNK)
+            .zip(fluid.position.par_chunks_mut(DRIFT_CHUNK))
+            .enumerate()
+            .map(|(c, (hv, pos))| {
+                // (wall set, triangle, impulse N s) of the chunk's guard hits, and their count.
+                let mut hits = Vec::new();
+                let mut guarded = 0;
+                for (o, (vh, x)) in hv.iter_mut().zip(pos.iter_mut()).enumerate() {
+                    let i = c * DRIFT_CHUNK + o;
+                    let from = *x;
+                    let mut to = from + *vh * dt;
+                    let walls_here = walls_ro.iter().zip(grids).zip(surfaces).zip(&moving);
+                    for (s, (((wall, grid), surface), &moving)) in walls_here.enumerate() {
+                        // Moving walls: drift relative to the wall (moving_wall_guard.rs).
+                        let hit = if moving {
+                            first_moving_crossing(wall, grid, from, to, dt, radius).map(|c| {
+                                let k = nearest_surface_sample(wall, surface, c.position, radius);
+                                (c.position, c.normal, c.wall_velocity, k)
+                            })
+                        } else {
+                            let list = Some((grid, lists, s, i, ids[i]));
+                            let samples = Samples { surface, list };
+                            first_crossing(wall, samples, from, to, radius)
+                                .map(|c| (c.point, c.normal, DVec3::ZERO, Some(c.sample)))
+                        };
+                        if let Some((p, nrm, vw, sample)) = hit {
+                            to = p;
+                            let vn = (*vh - vw).dot(nrm);
+                            if vn < 0.0 {
+                                *vh -= nrm * vn;
+                                if let Some(k) = sample {
+                                    let j = nrm * (masses[i] * vn);
+                                    hits.push((s as u32, wall.triangle[k], j));
+                                }
+                            }
+                            guarded += 1;
                         }
                     }
-                    guarded += 1;
+                    for a in 0..3 {
+                        if d.periodic[a] {
+                            let l = d.max[a] - d.min[a];
+                            to[a] = d.min[a] + (to[a] - d.min[a]).rem_euclid(l);
+                        }
+                    }
+                    *x = to;
                 }
+                (hits, guarded)
+            })
+            .collect();
+        // The guard's impulses (triangle, N s) per wall, in particle order (wall_guard.rs).
+        let mut guard_impulse: Vec<Vec<(u32, DVec3)>> = vec![Vec::new(); walls.len()];
+        let mut guarded = 0;
+        for (hits, count) in &chunks {
+            for &(s, tri, j) in hits {
+                guard_impulse[s as usize].push((tri, j));
             }
-            for a in 0..3 {
-                if d.periodic[a] {
-                    let l = d.max[a] - d.min[a];
-                    to[a] = d.min[a] + (to[a] - d.min[a]).rem_euclid(l);
-                }
-            }
-            fluid.position[i] = to;
-            // Predicted end-of-step values for the rate evaluation.
-            fluid.velocity[i] = self.half_velocity[i] + (fluid.acceleration[i] + g) * half;
+            guarded += count;
+        }
+        // Predicted end-of-step values for the rate evaluation.
+        {
+            let (hv, hd, he) = (&self.half_velocity, &self.half_density, &self.half_energy);
+            let (acc, drho, de) = (&fluid.acceleration, &fluid.density_rate, &fluid.energy_rate);
+            fluid
+                .velocity
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(i, v)| *v = hv[i] + (acc[i] + g) * half);
             if !summation {
-                fluid.density[i] = self.half_density[i] + fluid.density_rate[i] * half;
+                fluid
+                    .density
+                    .par_iter_mut()
+                    .enumerate()
+                    .for_each(|(i, r)| *r = hd[i] + drho[i] * half);
             }
-            fluid.energy[i] = self.half_energy[i] + fluid.energy_rate[i] * half;
+            fluid
+                .energy
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(i, e)| *e = he[i] + de[i] * half);
         }
         timings.integrate += t0.elapsed().as_secs_f64();
         let t = match self.evaluate(fluid, walls) {
@@ -775,16 +822,27 @@ impl SphSolver {
             }
         }
         let t1 = Instant::now();
-        for i in 0..n {
-            let e = extra_acceleration.map(|x| x[i]).unwrap_or(DVec3::ZERO);
-            fluid.velocity[i] = self.half_velocity[i] + (fluid.acceleration[i] + g + e) * half;
+        {
+            let (hv, hd, he) = (&self.half_velocity, &self.half_density, &self.half_energy);
+            let (acc, drho, de) = (&fluid.acceleration, &fluid.density_rate, &fluid.energy_rate);
+            let (phase, floors) = (&fluid.phase, &self.density_floor);
+            fluid
+                .velocity
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(i, v)| *v = hv[i] + (acc[i] + g + extra(i)) * half);
             if !summation {
                 // Below the density of the pressure floor the pressure no longer changes, so
                 // the density is held there (spray and splash particles do not drain).
-                let floor = self.density_floor[fluid.phase[i] as usize];
-                fluid.density[i] = (self.half_density[i] + fluid.density_rate[i] * half).max(floor);
+                fluid.density.par_iter_mut().enumerate().for_each(|(i, r)| {
+                    *r = (hd[i] + drho[i] * half).max(floors[phase[i] as usize]);
+                });
             }
-            fluid.energy[i] = self.half_energy[i] + fluid.energy_rate[i] * half;
+            fluid
+                .energy
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(i, e)| *e = he[i] + de[i] * half);
         }
         self.update_pressure(fluid);
         let time = fluid.time + dt;
@@ -956,6 +1014,10 @@ impl SphSolver {
             .collect()
     }
 }
+
+/// The no-penetration guard's hits in one chunk of particles: (wall set, triangle, impulse in
+/// N s) in particle order, and the number of drifts it stopped.
+type GuardHits = (Vec<(u32, u32, DVec3)>, usize);
 
 /// Bounds of the fluid's cell grid (m): the domain on periodic axes; on the others the particles'
 /// bounding box plus one support radius and one cell, snapped outwards to the domain's own cell
