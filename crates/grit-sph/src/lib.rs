@@ -72,6 +72,7 @@ pub mod wall;
 mod wall_guard;
 mod wall_lists;
 mod wall_occlusion;
+mod wall_pair_simd;
 mod wall_state_simd;
 pub mod wendland;
 

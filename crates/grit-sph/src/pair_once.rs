@@ -17,6 +17,7 @@
 use crate::cell_grid::CellGrid;
 use crate::fluid_pair_simd::{Avx2, Candidates, FluidSimd};
 use crate::fluid_rates::{PairContext, Rates};
+use crate::wall_pair_simd::{WallRecords, WallSimd};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -67,6 +68,41 @@ pub(crate) struct WallShare {
     pub particle: u32,
 }
 
+/// Adds the rates `r` of fluid particle i's pair with particle `w` of wall set `set` to
+/// `out` and, where its acceleration is not zero, pushes the force on the wall particle
+/// (`r.acceleration * mass`, `mass` = m_i, N) to `shares` (the scalar loop's accumulation;
+/// the AVX2 wall kernel's tail uses it too).
+#[inline(always)]
+pub(crate) fn add_wall(
+    out: &mut Rates,
+    shares: &mut Vec<WallShare>,
+    r: &Rates,
+    mass: f64,
+    set: usize,
+    w: usize,
+) {
+    out.acceleration += r.acceleration;
+    out.density_rate += r.density_rate;
+    out.energy_rate += r.energy_rate;
+    if r.acceleration != DVec3::ZERO {
+        shares.push(WallShare {
+            force: r.acceleration * mass,
+            set: set as u32,
+            particle: w as u32,
+        });
+    }
+}
+
+/// The wall-pair path of one pass: the kernel's constants and each wall set's packed
+/// records (empty for sets the kernel does not serve).
+#[derive(Clone, Copy)]
+pub(crate) struct WallPlan<'a> {
+    /// The kernel (AVX2 where the CPU has it).
+    pub simd: &'a WallSimd,
+    /// Packed records per wall set.
+    pub records: &'a [WallRecords],
+}
+
 /// Output of one fixed chunk of slots (kept between steps so its vectors keep their capacity).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ChunkOut {
@@ -88,6 +124,8 @@ pub(crate) struct ChunkOut {
 pub(crate) struct PairOnceScratch {
     chunks: Vec<ChunkOut>,
     accumulators: Vec<(Vec<FluidShare>, Vec<u32>)>,
+    /// Packed wall records per wall set (the wall kernel's, refilled each pass).
+    walls: Vec<WallRecords>,
 }
 
 /// Rates of every fluid particle (index order) and the force of the fluid on every wall
@@ -102,11 +140,15 @@ pub(crate) struct PassOutput {
 impl ChunkOut {
     /// Evaluates slots `first..end`; `acc` (one entry per slot, all with `pairs == 0` on entry
     /// and on return) accumulates the other sides, `touched` lists the slots reached. With
-    /// `simd` the fluid pairs go through the AVX2 kernel (`fluid_pair_simd.rs`, bit-identical).
+    /// `simd` the fluid pairs go through the AVX2 kernel (`fluid_pair_simd.rs`, bit-identical),
+    /// with `wall_plan` the served wall pairs through the wall kernel (`wall_pair_simd.rs`,
+    /// also bit-identical).
+    #[allow(clippy::too_many_arguments)]
     fn fill(
         &mut self,
         ctx: &PairContext,
         simd: Option<&FluidSimd>,
+        wall_plan: Option<WallPlan>,
         first: usize,
         end: usize,
         acc: &mut [FluidShare],
@@ -148,24 +190,25 @@ impl ChunkOut {
                 });
             }
             for (s, (wall, wgrid)) in ctx.walls.iter().zip(ctx.wall_grids).enumerate() {
-                // The grid query's candidates (r2 > 0), from the particle's Verlet list.
                 let cand = &mut self.wall_candidates;
+                if let Some(plan) = wall_plan
+                    && let Some(slip) = WallSimd::serves(ctx, wall, i)
+                    && let Some(rec) = plan.records.get(s)
+                {
+                    // The grid query's wet candidates, then the kernel.
+                    let k = plan.simd;
+                    k.collect(ctx, s, i, wall, wgrid, xi, support, cand);
+                    k.wall_pairs(ctx, i, s, wall, slip, rec, cand, &mut out, &mut self.wall);
+                    continue;
+                }
+                // The grid query's candidates (r2 > 0), from the particle's Verlet list.
                 ctx.wall_lists
                     .collect(s, i, avx2, wgrid, xi, support, cand, |_, _| false);
                 for c in 0..cand.len() {
                     let w = cand.index[c] as usize;
                     let d = DVec3::new(cand.dx[c], cand.dy[c], cand.dz[c]);
                     let r = ctx.wall_pair(i, wall, w, d, cand.r2[c]);
-                    out.acceleration += r.acceleration;
-                    out.density_rate += r.density_rate;
-                    out.energy_rate += r.energy_rate;
-                    if r.acceleration != DVec3::ZERO {
-                        self.wall.push(WallShare {
-                            force: r.acceleration * ctx.mass[i],
-                            set: s as u32,
-                            particle: w as u32,
-                        });
-                    }
+                    add_wall(&mut out, &mut self.wall, &r, ctx.mass[i], s, w);
                 }
             }
             self.own.push(out);
@@ -179,18 +222,30 @@ impl ChunkOut {
 }
 
 /// Runs the pass over all fluid particles of `ctx` (see the module documentation), the fluid
-/// pairs through the AVX2 kernel where the CPU and the settings allow ([`FluidSimd::plan`],
-/// decided once per pass).
+/// and wall pairs through the AVX2 kernels where the CPU and the settings allow
+/// ([`FluidSimd::plan`], [`WallSimd::plan`], decided once per pass).
 pub(crate) fn evaluate(ctx: &PairContext, scratch: &mut PairOnceScratch) -> PassOutput {
     evaluate_with(ctx, scratch, FluidSimd::plan(ctx).as_ref())
 }
 
 /// [`evaluate`] with the fluid-pair path given: the AVX2 kernel with `Some`, the scalar loop
-/// with `None`.
+/// with `None` (the wall pairs as in [`evaluate`]).
 pub(crate) fn evaluate_with(
     ctx: &PairContext,
     scratch: &mut PairOnceScratch,
     simd: Option<&FluidSimd>,
+) -> PassOutput {
+    evaluate_paths(ctx, scratch, simd, WallSimd::plan(ctx).as_ref())
+}
+
+/// [`evaluate`] with both paths given: the fluid pairs as in [`evaluate_with`], the served wall
+/// pairs through `wall` (its AVX2 kernel, or without AVX2 its wet candidates with the scalar
+/// `wall_pair`) with `Some`, every wall pair through the scalar loop with `None`.
+pub(crate) fn evaluate_paths(
+    ctx: &PairContext,
+    scratch: &mut PairOnceScratch,
+    simd: Option<&FluidSimd>,
+    wall: Option<&WallSimd>,
 ) -> PassOutput {
     let n = ctx.position.len();
     let nchunks = n.div_ceil(CHUNK);
@@ -203,7 +258,16 @@ pub(crate) fn evaluate_with(
     let PairOnceScratch {
         chunks,
         accumulators,
+        walls,
     } = scratch;
+    if wall.is_some() {
+        walls.resize_with(ctx.walls.len(), WallRecords::default);
+        for ((rec, set), grid) in walls.iter_mut().zip(ctx.walls).zip(ctx.wall_grids) {
+            rec.pack(set, grid);
+        }
+    }
+    let records: &[WallRecords] = walls;
+    let wall_plan = wall.map(|simd| WallPlan { simd, records });
     accumulators.resize_with(nchunks.div_ceil(per), Default::default);
     for (acc, _) in accumulators.iter_mut() {
         acc.resize(n, FluidShare::default());
@@ -215,7 +279,8 @@ pub(crate) fn evaluate_with(
         .for_each(|(g, (group, (acc, touched)))| {
             for (c, out) in group.iter_mut().enumerate() {
                 let first = (g * per + c) * CHUNK;
-                out.fill(ctx, simd, first, (first + CHUNK).min(n), acc, touched);
+                let end = (first + CHUNK).min(n);
+                out.fill(ctx, simd, wall_plan, first, end, acc, touched);
             }
         });
     // Own sides by slot, then the chunks' shares in chunk order (at most one share per slot
