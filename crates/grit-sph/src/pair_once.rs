@@ -195,9 +195,9 @@ impl ChunkOut {
                     && let Some(slip) = WallSimd::serves(ctx, wall, i)
                     && let Some(rec) = plan.records.get(s)
                 {
-                    // The grid query's wet candidates, then the kernel.
+                    // The grid query's candidates, then the kernel.
                     let k = plan.simd;
-                    k.collect(ctx, s, i, wall, wgrid, xi, support, cand);
+                    k.collect(ctx, s, i, wgrid, xi, support, cand);
                     k.wall_pairs(ctx, i, s, wall, slip, rec, cand, &mut out, &mut self.wall);
                     continue;
                 }

@@ -8,13 +8,13 @@
 //! Bit-identical to the scalar loop, in two stages per fluid particle and wall set:
 //! 1. The candidates: those of `WallLists::collect` (`wall_lists.rs`: the wall grid's query
 //!    with `r2 > 0`, in its order, with its `d` and `r2` bits, from the particle's Verlet list
-//!    or by the grid walk), less the pairs whose wet-side test fails ([`dry`]:
-//!    `d . n_w - depth_w <= 0`, on which `wall_pair` returns zero; a zero `Rates` added to a
-//!    running sum that started at +0 changes no bit, since such a sum is never -0, so
-//!    skipping it is exact).
+//!    or by the grid walk), the scalar loop's candidates ([`WallSimd::collect`]).
 //! 2. [`WallSimd::wall_pairs`]: each lane performs the IEEE operations of `wall_pair`'s Adami
 //!    arm in the same order (no fused multiply-add; the kernel's `q >= 2` and the artificial
-//!    viscosity's `vr >= 0` are blends of values both arms compute), and the pairs are added
+//!    viscosity's `vr >= 0` are blends of values both arms compute; a pair that fails the
+//!    wet-side test, `d . n_w - depth_w <= 0`, on which `wall_pair` returns a zero `Rates`,
+//!    gets zero rates by a blend: adding +0 to a running sum that started at +0 changes no
+//!    bit, since such a sum is never -0), and the pairs are added
 //!    to the particle's rates and pushed as `WallShare`s lane by lane in pair order, with the
 //!    scalar code's `acceleration != 0` condition. The last group may be partial (its spare
 //!    lanes are computed and dropped).
@@ -22,11 +22,12 @@
 //! The per-wall-particle values that do not depend on the fluid particle (velocity, mass
 //! `rho_w V_w`, ghost velocity, `p_w / (rho_w rho_w)`) are packed once per pass into a 64-byte
 //! [`WallRecord`] per wall-grid slot (the same operations as `wall_pair`, so the same bits),
-//! read as two unaligned 256-bit loads and transposed in registers.
+//! read as two unaligned 256-bit loads and transposed in registers; the surface normal and
+//! depth of the wet-side test into a 32-byte `[nx, ny, nz, depth]` per slot.
 //!
 //! Loads take raw pointers, which is why this file allows `unsafe`: every pointer comes from a
 //! bounds-checked reference (`&records[slot]`, a 64-byte `repr(C)` record whose layout is
-//! asserted below) or from the helpers of `fluid_pair_simd.rs` (bounds-checked subslices of
+//! asserted below; `&surface[slot]`, four f64) or from the helpers of `fluid_pair_simd.rs` (bounds-checked subslices of
 //! the candidate storage, which [`grow`] keeps four entries longer than the list), and each
 //! block says so.
 
@@ -72,6 +73,9 @@ pub(crate) struct WallRecords {
     pub(crate) records: Vec<WallRecord>,
     /// Wall density `rho_w` per slot, kg/m^3.
     pub(crate) density: Vec<f64>,
+    /// Per slot, the wall particle's surface normal and depth `[nx, ny, nz, depth_w]`
+    /// (dimensionless, m), for the wet-side test of the listed candidates.
+    pub(crate) surface: Vec<[f64; 4]>,
 }
 
 impl WallRecords {
@@ -81,6 +85,7 @@ impl WallRecords {
     pub(crate) fn pack(&mut self, wall: &WallSet, grid: &CellGrid) {
         self.records.clear();
         self.density.clear();
+        self.surface.clear();
         let order = grid.cell_order();
         if !matches!(wall.model, WallModel::Adami { .. })
             || order.iter().any(|&w| w as usize >= wall.len())
@@ -95,6 +100,10 @@ impl WallRecords {
             .zip(order.par_iter())
             .with_min_len(1024)
             .for_each(|((r, rho), &w)| (*r, *rho) = record(wall, w as usize));
+        self.surface.extend(order.iter().map(|&w| {
+            let (n, depth) = (wall.normal[w as usize], wall.depth[w as usize]);
+            [n.x, n.y, n.z, depth]
+        }));
     }
 }
 
@@ -180,26 +189,24 @@ impl WallSimd {
         }
     }
 
-    /// The wall candidates of fluid particle i at `q` (m) in wall set `s` (`wall`, its wall
-    /// grid `grid`) within `radius` (m): `WallLists::collect` (the grid query's candidates with
-    /// `r2 > 0`, in its order, with its bits), less the pairs that fail `wall`'s wet-side test
-    /// ([`dry`]), with the storage grown for the kernel's last group ([`grow`]).
+    /// The wall candidates of fluid particle i at `q` (m) in wall set `s` (its wall grid
+    /// `grid`) within `radius` (m): `WallLists::collect` (the grid query's candidates with
+    /// `r2 > 0`, in its order, with its bits), dry pairs included (the kernel and `wall_pair`
+    /// test the wet side themselves), with the storage grown for the kernel's last group
+    /// ([`grow`]).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn collect(
         &self,
         ctx: &PairContext,
         s: usize,
         i: usize,
-        wall: &WallSet,
         grid: &CellGrid,
         q: DVec3,
         radius: f64,
         cand: &mut Candidates,
     ) {
         let lists = ctx.wall_lists;
-        lists.collect(s, i, self.avx2, grid, q, radius, cand, |w, d| {
-            dry(wall, w, d)
-        });
+        lists.collect(s, i, self.avx2, grid, q, radius, cand, |_, _| false);
         grow(cand, cand.len());
     }
 
@@ -226,7 +233,10 @@ impl WallSimd {
         #[allow(unused_mut)]
         let mut done = 0;
         #[cfg(target_arch = "x86_64")]
-        if self.avx2.is_some() && rec.records.len() == wall.len() && rec.density.len() == wall.len()
+        if self.avx2.is_some()
+            && rec.records.len() == wall.len()
+            && rec.density.len() == wall.len()
+            && rec.surface.len() == wall.len()
         {
             let ph = &ctx.phases[ctx.phase[i] as usize];
             let rho_i = ctx.density[i];
@@ -256,14 +266,6 @@ impl WallSimd {
         let _ = (slip, rec);
         scalar_pairs(ctx, i, set, wall, cand, done, out, shares);
     }
-}
-
-/// The wet-side test of `wall_pair`, failed: the fluid particle at `d = x_i - x_w` (m) does
-/// not lie in front of wall particle w's surface point (`d . n_w - depth_w <= 0`; NaN passes,
-/// as there).
-#[inline(always)]
-fn dry(wall: &WallSet, w: usize, d: DVec3) -> bool {
-    d.dot(wall.normal[w]) - wall.depth[w] <= 0.0
 }
 
 /// Grows the storage of `cand` to at least `need` + 4 entries (the AVX2 kernel reads its
@@ -351,6 +353,14 @@ mod avx2 {
         unsafe { (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4))) }
     }
 
+    /// The four lanes of a surface `[nx, ny, nz, depth]`.
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    fn surface(v: &[f64; 4]) -> __m256d {
+        // SAFETY: `v` is a reference to four f64 in a row (unaligned 32-byte load).
+        unsafe { _mm256_loadu_pd(v.as_ptr()) }
+    }
+
     /// Groups of four candidates through the vector kernel (`MU`: the laminar term), the last
     /// group partial (its lanes past the list computed from the storage behind it, with lane
     /// 0's record, and dropped) where the storage holds the whole group; returns how many
@@ -421,6 +431,16 @@ mod avx2 {
             );
             let d = [load4(&cand.dx, o), load4(&cand.dy, o), load4(&cand.dz, o)];
             let r2 = load4(&cand.r2, o);
+            // The wet-side test: wet = !(d . n_w - depth_w <= 0) (NaN is wet, as there); a dry
+            // pair's rates are zero (blended below).
+            let [nx, ny, nz, depth] = transpose([
+                surface(&rec.surface[sl[0]]),
+                surface(&rec.surface[sl[1]]),
+                surface(&rec.surface[sl[2]]),
+                surface(&rec.surface[sl[3]]),
+            ]);
+            let wet =
+                _mm256_cmp_pd::<_CMP_NLE_UQ>(_mm256_sub_pd(dot(d, [nx, ny, nz]), depth), zero);
             // grad = WendlandC2::gradient(d, sqrt(r2)): zero where q >= 2.
             let q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
             let outside = _mm256_cmp_pd::<_CMP_GE_OQ>(q, two);
@@ -494,6 +514,12 @@ mod avx2 {
             }
             // Lane by lane in pair order: out += the pair's rates; a share where the pair's
             // acceleration is not zero (`!=`: true also for NaN, as NEQ_UQ).
+            // Dry pairs: `wall_pair` returns a zero `Rates` (added to sums that are never -0,
+            // so no bit changes, and no share: its acceleration is zero).
+            for a in acc.iter_mut() {
+                *a = sel(wet, *a, zero);
+            }
+            let (dr, e) = (sel(wet, dr, zero), sel(wet, e, zero));
             let rows = transpose([acc[0], acc[1], acc[2], dr]);
             let e = lanes(e);
             let nz = _mm256_or_pd(
@@ -708,7 +734,7 @@ mod tests {
             let h = ctx.kernel.h;
             let i = 5;
             let mut rnd = lcg(9);
-            let (mut approaching, mut receding, mut cut) = (0, 0, 0);
+            let (mut approaching, mut receding, mut cut, mut dry) = (0, 0, 0, 0);
             for count in [0usize, 1, 2, 3, 4, 5, 7, 8, 29, 64] {
                 let mut cand = Candidates::default();
                 let mut c = 0;
@@ -725,7 +751,11 @@ mod tests {
                     };
                     let d = dir * r;
                     if d.dot(wall.normal[w]) - wall.depth[w] <= 0.0 {
-                        continue;
+                        // Dry: zero rates in both paths (one in three kept).
+                        if c % 3 != 0 {
+                            continue;
+                        }
+                        dry += 1;
                     }
                     if r / h >= 2.0 {
                         cut += 1;
@@ -762,8 +792,8 @@ mod tests {
                 assert_eq!(s1, s2, "{slip:?} mu {mu}: shares, {count} pairs");
             }
             assert!(
-                approaching > 10 && receding > 10 && cut > 5,
-                "{approaching} {receding} {cut}"
+                approaching > 10 && receding > 10 && cut > 5 && dry > 5,
+                "{approaching} {receding} {cut} {dry}"
             );
         }
     }
