@@ -17,7 +17,7 @@
 use crate::cell_grid::CellGrid;
 use crate::fluid_pair_simd::{Avx2, Candidates, FluidSimd};
 use crate::fluid_rates::{PairContext, Rates};
-use crate::wall_pair_simd::{WallRecords, WallSimd};
+use crate::wall_pair_simd::WallSimd;
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -93,16 +93,6 @@ pub(crate) fn add_wall(
     }
 }
 
-/// The wall-pair path of one pass: the kernel's constants and each wall set's packed
-/// records (empty for sets the kernel does not serve).
-#[derive(Clone, Copy)]
-pub(crate) struct WallPlan<'a> {
-    /// The kernel (AVX2 where the CPU has it).
-    pub simd: &'a WallSimd,
-    /// Packed records per wall set.
-    pub records: &'a [WallRecords],
-}
-
 /// Output of one fixed chunk of slots (kept between steps so its vectors keep their capacity).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ChunkOut {
@@ -124,8 +114,6 @@ pub(crate) struct ChunkOut {
 pub(crate) struct PairOnceScratch {
     chunks: Vec<ChunkOut>,
     accumulators: Vec<(Vec<FluidShare>, Vec<u32>)>,
-    /// Packed wall records per wall set (the wall kernel's, refilled each pass).
-    walls: Vec<WallRecords>,
 }
 
 /// Rates of every fluid particle (index order) and the force of the fluid on every wall
@@ -141,14 +129,14 @@ impl ChunkOut {
     /// Evaluates slots `first..end`; `acc` (one entry per slot, all with `pairs == 0` on entry
     /// and on return) accumulates the other sides, `touched` lists the slots reached. With
     /// `simd` the fluid pairs go through the AVX2 kernel (`fluid_pair_simd.rs`, bit-identical),
-    /// with `wall_plan` the served wall pairs through the wall kernel (`wall_pair_simd.rs`,
+    /// with `wall_simd` the served wall pairs through the wall kernel (`wall_pair_simd.rs`,
     /// also bit-identical).
     #[allow(clippy::too_many_arguments)]
     fn fill(
         &mut self,
         ctx: &PairContext,
         simd: Option<&FluidSimd>,
-        wall_plan: Option<WallPlan>,
+        wall_simd: Option<&WallSimd>,
         first: usize,
         end: usize,
         acc: &mut [FluidShare],
@@ -191,14 +179,12 @@ impl ChunkOut {
             }
             for (s, (wall, wgrid)) in ctx.walls.iter().zip(ctx.wall_grids).enumerate() {
                 let cand = &mut self.wall_candidates;
-                if let Some(plan) = wall_plan
+                if let Some(k) = wall_simd
                     && let Some(slip) = WallSimd::serves(ctx, wall, i)
-                    && let Some(rec) = plan.records.get(s)
                 {
                     // The grid query's candidates, then the kernel.
-                    let k = plan.simd;
                     k.collect(ctx, s, i, wgrid, xi, support, cand);
-                    k.wall_pairs(ctx, i, s, wall, slip, rec, cand, &mut out, &mut self.wall);
+                    k.wall_pairs(ctx, i, s, wall, slip, cand, &mut out, &mut self.wall);
                     continue;
                 }
                 // The grid query's candidates (r2 > 0), from the particle's Verlet list.
@@ -258,16 +244,7 @@ pub(crate) fn evaluate_paths(
     let PairOnceScratch {
         chunks,
         accumulators,
-        walls,
     } = scratch;
-    if wall.is_some() {
-        walls.resize_with(ctx.walls.len(), WallRecords::default);
-        for ((rec, set), grid) in walls.iter_mut().zip(ctx.walls).zip(ctx.wall_grids) {
-            rec.pack(set, grid);
-        }
-    }
-    let records: &[WallRecords] = walls;
-    let wall_plan = wall.map(|simd| WallPlan { simd, records });
     accumulators.resize_with(nchunks.div_ceil(per), Default::default);
     for (acc, _) in accumulators.iter_mut() {
         acc.resize(n, FluidShare::default());
@@ -280,7 +257,7 @@ pub(crate) fn evaluate_paths(
             for (c, out) in group.iter_mut().enumerate() {
                 let first = (g * per + c) * CHUNK;
                 let end = (first + CHUNK).min(n);
-                out.fill(ctx, simd, wall_plan, first, end, acc, touched);
+                out.fill(ctx, simd, wall, first, end, acc, touched);
             }
         });
     // Own sides by slot, then the chunks' shares in chunk order (at most one share per slot

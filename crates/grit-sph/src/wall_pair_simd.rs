@@ -19,15 +19,16 @@
 //!    scalar code's `acceleration != 0` condition. The last group may be partial (its spare
 //!    lanes are computed and dropped).
 //!
-//! The per-wall-particle values that do not depend on the fluid particle (velocity, mass
-//! `rho_w V_w`, ghost velocity, `p_w / (rho_w rho_w)`) are packed once per pass into a 64-byte
-//! [`WallRecord`] per wall-grid slot (the same operations as `wall_pair`, so the same bits),
-//! read as two unaligned 256-bit loads and transposed in registers; the surface normal and
-//! depth of the wet-side test into a 32-byte `[nx, ny, nz, depth]` per slot.
+//! The wall particle's values are read from the `WallSet` by index, four particles at a time
+//! (a `DVec3` as a 16-byte load of x, y and a scalar z, transposed in registers); its mass
+//! `rho_w V_w` and `p_w / (rho_w rho_w)` are computed in the lanes with `wall_pair`'s
+//! operations (so the same bits). Packing them per wall-grid slot once per pass (36b8fdb's
+//! records) cost more than it saved: the walls have three times the fluid's particles, most
+//! of them out of the fluid's reach.
 //!
 //! Loads take raw pointers, which is why this file allows `unsafe`: every pointer comes from a
-//! bounds-checked reference (`&records[slot]`, a 64-byte `repr(C)` record whose layout is
-//! asserted below; `&surface[slot]`, four f64) or from the helpers of `fluid_pair_simd.rs` (bounds-checked subslices of
+//! bounds-checked reference (`&v[w]` for a `DVec3`, three f64 whose layout is asserted
+//! below) or from the helpers of `fluid_pair_simd.rs` (bounds-checked subslices of
 //! the candidate storage, which [`grow`] keeps four entries longer than the list), and each
 //! block says so.
 
@@ -40,85 +41,11 @@ use crate::pair_once::{WallShare, add_wall};
 use crate::wall::{Slip, WallModel, WallSet};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
-use rayon::prelude::*;
 
-/// Position-independent data of one wall particle, in its wall grid's cell order; `repr(C)`:
-/// 64 bytes read as `[vx, vy, vz, m]` and `[gx, gy, gz, p/rho^2]`.
-#[derive(Debug, Clone, Copy, Default)]
-#[repr(C)]
-pub(crate) struct WallRecord {
-    /// Wall material velocity, m/s.
-    pub velocity: DVec3,
-    /// Mass `rho_w V_w`, kg.
-    pub mass: f64,
-    /// Ghost velocity (viscous terms), m/s.
-    pub ghost: DVec3,
-    /// `p_w / (rho_w rho_w)`, m^5/(kg s^2).
-    pub p_over_rho2: f64,
-}
-
-const _: () = assert!(core::mem::size_of::<WallRecord>() == 64);
-const _: () = assert!(core::mem::offset_of!(WallRecord, velocity) == 0);
+const _: () = assert!(core::mem::size_of::<DVec3>() == 24);
+const _: () = assert!(core::mem::offset_of!(DVec3, x) == 0);
 const _: () = assert!(core::mem::offset_of!(DVec3, y) == 8);
 const _: () = assert!(core::mem::offset_of!(DVec3, z) == 16);
-const _: () = assert!(core::mem::offset_of!(WallRecord, mass) == 24);
-const _: () = assert!(core::mem::offset_of!(WallRecord, ghost) == 32);
-const _: () = assert!(core::mem::offset_of!(WallRecord, p_over_rho2) == 56);
-
-/// The packed records of one wall set (its wall grid's slot order) and the wall density by
-/// slot (kg/m^3); empty for sets the kernel does not serve.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct WallRecords {
-    /// One record per slot.
-    pub(crate) records: Vec<WallRecord>,
-    /// Wall density `rho_w` per slot, kg/m^3.
-    pub(crate) density: Vec<f64>,
-    /// Per slot, the wall particle's surface normal and depth `[nx, ny, nz, depth_w]`
-    /// (dimensionless, m), for the wet-side test of the listed candidates.
-    pub(crate) surface: Vec<[f64; 4]>,
-}
-
-impl WallRecords {
-    /// Fills the records of `wall` in the slot order of its `grid` for an Adami set (every
-    /// slot, in parallel: each record depends on its wall particle alone), or leaves them
-    /// empty otherwise.
-    pub(crate) fn pack(&mut self, wall: &WallSet, grid: &CellGrid) {
-        self.records.clear();
-        self.density.clear();
-        self.surface.clear();
-        let order = grid.cell_order();
-        if !matches!(wall.model, WallModel::Adami { .. })
-            || order.iter().any(|&w| w as usize >= wall.len())
-        {
-            return;
-        }
-        self.records.resize(order.len(), WallRecord::default());
-        self.density.resize(order.len(), 0.0);
-        self.records
-            .par_iter_mut()
-            .zip(self.density.par_iter_mut())
-            .zip(order.par_iter())
-            .with_min_len(1024)
-            .for_each(|((r, rho), &w)| (*r, *rho) = record(wall, w as usize));
-        self.surface.extend(order.iter().map(|&w| {
-            let (n, depth) = (wall.normal[w as usize], wall.depth[w as usize]);
-            [n.x, n.y, n.z, depth]
-        }));
-    }
-}
-
-/// The record of wall particle w and its density (kg/m^3): the expressions of `wall_pair`
-/// (`m_w = rho_w * vol_w`, `p_w / (rho_w * rho_w)`).
-fn record(wall: &WallSet, w: usize) -> (WallRecord, f64) {
-    let rho_w = wall.density[w];
-    let r = WallRecord {
-        velocity: wall.velocity[w],
-        mass: rho_w * wall.volume[w],
-        ghost: wall.ghost_velocity[w],
-        p_over_rho2: wall.pressure[w] / (rho_w * rho_w),
-    };
-    (r, rho_w)
-}
 
 /// Per-pass constants of the wall-pair kernel; exists only for the Wendland kernel of
 /// `WendlandC2::new(h)`; with `avx2` (only from [`WallSimd::plan`]) groups of four go through
@@ -211,7 +138,7 @@ impl WallSimd {
     }
 
     /// Evaluates the wall candidates `cand` of fluid particle i with wall set `set` (`wall`,
-    /// served with `slip`, its packed records `rec`): adds each pair's rates to `out` and
+    /// served with `slip`): adds each pair's rates to `out` and
     /// pushes its `WallShare` to `shares`, in pair order, exactly what the scalar loop of
     /// `ChunkOut::fill` does, bit for bit.
     #[allow(clippy::too_many_arguments)]
@@ -222,7 +149,6 @@ impl WallSimd {
         set: usize,
         wall: &WallSet,
         slip: Slip,
-        rec: &WallRecords,
         cand: &Candidates,
         out: &mut Rates,
         shares: &mut Vec<WallShare>,
@@ -233,11 +159,7 @@ impl WallSimd {
         #[allow(unused_mut)]
         let mut done = 0;
         #[cfg(target_arch = "x86_64")]
-        if self.avx2.is_some()
-            && rec.records.len() == wall.len()
-            && rec.density.len() == wall.len()
-            && rec.surface.len() == wall.len()
-        {
+        if self.avx2.is_some() {
             let ph = &ctx.phases[ctx.phase[i] as usize];
             let rho_i = ctx.density[i];
             let me = Particle {
@@ -256,14 +178,14 @@ impl WallSimd {
             // SAFETY: `avx2` is `Some` only when `Avx2::detect` found AVX and AVX2 on this CPU.
             done = unsafe {
                 if laminar {
-                    avx2::pairs::<true>(self, &me, rec, cand, set as u32, out, shares)
+                    avx2::pairs::<true>(self, &me, wall, cand, set as u32, out, shares)
                 } else {
-                    avx2::pairs::<false>(self, &me, rec, cand, set as u32, out, shares)
+                    avx2::pairs::<false>(self, &me, wall, cand, set as u32, out, shares)
                 }
             };
         }
         #[cfg(not(target_arch = "x86_64"))]
-        let _ = (slip, rec);
+        let _ = slip;
         scalar_pairs(ctx, i, set, wall, cand, done, out, shares);
     }
 }
@@ -332,33 +254,43 @@ pub(crate) fn scalar_pairs(
 /// The AVX2 kernel (x86-64 only; entered only with an `Avx2` token).
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Particle, WallRecord, WallRecords, WallSimd};
+    use super::{Particle, WallSimd};
     use crate::fluid_pair_simd::Candidates;
     use crate::fluid_pair_simd::avx2::{dot, lanes, load4, sel, transpose};
     use crate::fluid_rates::Rates;
     use crate::pair_once::WallShare;
+    use crate::wall::WallSet;
     use core::arch::x86_64::*;
     use glam::DVec3;
 
     /// Pairs per group.
     const LANES: usize = 4;
 
-    /// The two 256-bit halves of a record: `[vx, vy, vz, m]`, `[gx, gy, gz, p/rho^2]`.
+    /// The components of `v[w[0]]`, ..., `v[w[3]]` as `[x, y, z]` lanes.
     #[inline]
     #[target_feature(enable = "avx,avx2")]
-    fn halves(r: &WallRecord) -> (__m256d, __m256d) {
-        let p = r as *const WallRecord as *const f64;
-        // SAFETY: `r` is a reference to a 64-byte `repr(C)` record of eight f64 (asserted at
-        // the top of the file), so both unaligned 32-byte loads lie inside it.
-        unsafe { (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(4))) }
+    fn vec3(v: &[DVec3], w: [usize; LANES]) -> [__m256d; 3] {
+        let r = [&v[w[0]], &v[w[1]], &v[w[2]], &v[w[3]]];
+        let xy = |p: &DVec3| {
+            // SAFETY: `p` is a reference to a DVec3, three f64 in a row (layout asserted at
+            // the top of the file), so the 16-byte load of x and y lies inside it.
+            unsafe { _mm_loadu_pd(p as *const DVec3 as *const f64) }
+        };
+        // a = [x0 y0 x2 y2], b = [x1 y1 x3 y3].
+        let a = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(xy(r[0])), xy(r[2]));
+        let b = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(xy(r[1])), xy(r[3]));
+        [
+            _mm256_unpacklo_pd(a, b),
+            _mm256_unpackhi_pd(a, b),
+            _mm256_setr_pd(r[0].z, r[1].z, r[2].z, r[3].z),
+        ]
     }
 
-    /// The four lanes of a surface `[nx, ny, nz, depth]`.
+    /// `v[w[0]]`, ..., `v[w[3]]` as lanes.
     #[inline]
     #[target_feature(enable = "avx,avx2")]
-    fn surface(v: &[f64; 4]) -> __m256d {
-        // SAFETY: `v` is a reference to four f64 in a row (unaligned 32-byte load).
-        unsafe { _mm256_loadu_pd(v.as_ptr()) }
+    fn gather(v: &[f64], w: [usize; LANES]) -> __m256d {
+        _mm256_setr_pd(v[w[0]], v[w[1]], v[w[2]], v[w[3]])
     }
 
     /// Groups of four candidates through the vector kernel (`MU`: the laminar term), the last
@@ -373,7 +305,7 @@ mod avx2 {
     pub(super) unsafe fn pairs<const MU: bool>(
         k: &WallSimd,
         me: &Particle,
-        rec: &WallRecords,
+        wall: &WallSet,
         cand: &Candidates,
         set: u32,
         out: &mut Rates,
@@ -414,33 +346,22 @@ mod avx2 {
         for q in 0..groups {
             let o = q * LANES;
             let active = (n - o).min(LANES);
-            // Lanes past the list read lane 0's record (any valid slot would do).
-            let slot = |l: usize| cand.slot[if l < active { o + l } else { o }] as usize;
-            let sl = [slot(0), slot(1), slot(2), slot(3)];
-            let (a0, b0) = halves(&rec.records[sl[0]]);
-            let (a1, b1) = halves(&rec.records[sl[1]]);
-            let (a2, b2) = halves(&rec.records[sl[2]]);
-            let (a3, b3) = halves(&rec.records[sl[3]]);
-            let [vwx, vwy, vwz, m_w] = transpose([a0, a1, a2, a3]);
-            let [gx, gy, gz, p_w] = transpose([b0, b1, b2, b3]);
-            let rho_w = _mm256_setr_pd(
-                rec.density[sl[0]],
-                rec.density[sl[1]],
-                rec.density[sl[2]],
-                rec.density[sl[3]],
-            );
+            // Lanes past the list read lane 0's wall particle (any valid one would do).
+            let index = |l: usize| cand.index[if l < active { o + l } else { o }] as usize;
+            let w = [index(0), index(1), index(2), index(3)];
+            let [vwx, vwy, vwz] = vec3(&wall.velocity, w);
+            let [gx, gy, gz] = vec3(&wall.ghost_velocity, w);
+            let rho_w = gather(&wall.density, w);
+            // m_w = rho_w * vol_w; p_w / (rho_w * rho_w).
+            let m_w = _mm256_mul_pd(rho_w, gather(&wall.volume, w));
+            let p_w = _mm256_div_pd(gather(&wall.pressure, w), _mm256_mul_pd(rho_w, rho_w));
             let d = [load4(&cand.dx, o), load4(&cand.dy, o), load4(&cand.dz, o)];
             let r2 = load4(&cand.r2, o);
             // The wet-side test: wet = !(d . n_w - depth_w <= 0) (NaN is wet, as there); a dry
             // pair's rates are zero (blended below).
-            let [nx, ny, nz, depth] = transpose([
-                surface(&rec.surface[sl[0]]),
-                surface(&rec.surface[sl[1]]),
-                surface(&rec.surface[sl[2]]),
-                surface(&rec.surface[sl[3]]),
-            ]);
-            let wet =
-                _mm256_cmp_pd::<_CMP_NLE_UQ>(_mm256_sub_pd(dot(d, [nx, ny, nz]), depth), zero);
+            let normal = vec3(&wall.normal, w);
+            let depth = gather(&wall.depth, w);
+            let wet = _mm256_cmp_pd::<_CMP_NLE_UQ>(_mm256_sub_pd(dot(d, normal), depth), zero);
             // grad = WendlandC2::gradient(d, sqrt(r2)): zero where q >= 2.
             let q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
             let outside = _mm256_cmp_pd::<_CMP_GE_OQ>(q, two);
@@ -554,7 +475,7 @@ mod avx2 {
 
 #[cfg(test)]
 mod tests {
-    use super::{WallRecords, WallSimd, grow, scalar_pairs};
+    use super::{WallSimd, grow, scalar_pairs};
     use crate::fluid_pair_simd::{Avx2, Candidates};
     use crate::fluid_rates::Rates;
     use crate::pair_once::{PairOnceScratch, PassOutput, WallShare, evaluate_paths};
@@ -701,7 +622,7 @@ mod tests {
                 let simd = wall_path(&ctx);
                 let mut scratch = PairOnceScratch::default();
                 let scalar = evaluate_paths(&ctx, &mut scratch, None, None);
-                // The same scratch again: records and buffers reused between passes.
+                // The same scratch again: buffers reused between passes.
                 let _ = evaluate_paths(&ctx, &mut scratch, None, Some(&simd));
                 let vector = evaluate_paths(&ctx, &mut scratch, None, Some(&simd));
                 let wet = scalar.wall_forces[0]
@@ -729,8 +650,6 @@ mod tests {
             let ctx = solver.context(&fluid, &walls);
             let simd = wall_path(&ctx);
             let (wall, grid) = (&walls[0], &ctx.wall_grids[0]);
-            let mut rec = WallRecords::default();
-            rec.pack(wall, grid);
             let h = ctx.kernel.h;
             let i = 5;
             let mut rnd = lcg(9);
@@ -776,7 +695,7 @@ mod tests {
                     let mut out = Rates::default();
                     let mut shares: Vec<WallShare> = Vec::new();
                     if vector {
-                        simd.wall_pairs(&ctx, i, 0, wall, slip, &rec, &cand, &mut out, &mut shares);
+                        simd.wall_pairs(&ctx, i, 0, wall, slip, &cand, &mut out, &mut shares);
                     } else {
                         scalar_pairs(&ctx, i, 0, wall, &cand, 0, &mut out, &mut shares);
                     }
