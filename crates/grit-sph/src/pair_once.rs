@@ -17,7 +17,7 @@
 use crate::cell_grid::CellGrid;
 use crate::fluid_pair_simd::{Avx2, Candidates, FluidSimd};
 use crate::fluid_rates::{PairContext, Rates};
-use crate::wall_pair_simd::WallSimd;
+use crate::wall_pair_simd::WallPairSimd;
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -136,7 +136,7 @@ impl ChunkOut {
         &mut self,
         ctx: &PairContext,
         simd: Option<&FluidSimd>,
-        wall_simd: Option<&WallSimd>,
+        wall_simd: Option<&WallPairSimd>,
         first: usize,
         end: usize,
         acc: &mut [FluidShare],
@@ -180,7 +180,7 @@ impl ChunkOut {
             for (s, (wall, wgrid)) in ctx.walls.iter().zip(ctx.wall_grids).enumerate() {
                 let cand = &mut self.wall_candidates;
                 if let Some(k) = wall_simd
-                    && let Some(slip) = WallSimd::serves(ctx, wall, i)
+                    && let Some(slip) = WallPairSimd::serves(ctx, wall, i)
                 {
                     // The grid query's candidates, then the kernel.
                     k.collect(ctx, s, i, wgrid, xi, support, cand);
@@ -209,7 +209,7 @@ impl ChunkOut {
 
 /// Runs the pass over all fluid particles of `ctx` (see the module documentation), the fluid
 /// and wall pairs through the AVX2 kernels where the CPU and the settings allow
-/// ([`FluidSimd::plan`], [`WallSimd::plan`], decided once per pass).
+/// ([`FluidSimd::plan`], [`WallPairSimd::plan`], decided once per pass).
 pub(crate) fn evaluate(ctx: &PairContext, scratch: &mut PairOnceScratch) -> PassOutput {
     evaluate_with(ctx, scratch, FluidSimd::plan(ctx).as_ref())
 }
@@ -221,7 +221,7 @@ pub(crate) fn evaluate_with(
     scratch: &mut PairOnceScratch,
     simd: Option<&FluidSimd>,
 ) -> PassOutput {
-    evaluate_paths(ctx, scratch, simd, WallSimd::plan(ctx).as_ref())
+    evaluate_paths(ctx, scratch, simd, WallPairSimd::plan(ctx).as_ref())
 }
 
 /// [`evaluate`] with both paths given: the fluid pairs as in [`evaluate_with`], the served wall
@@ -231,7 +231,7 @@ pub(crate) fn evaluate_paths(
     ctx: &PairContext,
     scratch: &mut PairOnceScratch,
     simd: Option<&FluidSimd>,
-    wall: Option<&WallSimd>,
+    wall: Option<&WallPairSimd>,
 ) -> PassOutput {
     let n = ctx.position.len();
     let nchunks = n.div_ceil(CHUNK);

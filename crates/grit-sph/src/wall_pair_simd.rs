@@ -1,15 +1,15 @@
 //! The wall pairs of the pair-once force pass (`pair_once.rs`): the Adami arm of
 //! `PairContext::wall_pair` four pairs at a time with AVX2 intrinsics, for wall particles seen
 //! directly (no thin-wall occluder flagged for the fluid particle) with the kernel
-//! `WendlandC2::new(h)`, on x86-64 CPUs that report AVX2 at run time ([`WallSimd::plan`],
+//! `WendlandC2::new(h)`, on x86-64 CPUs that report AVX2 at run time ([`WallPairSimd::plan`],
 //! decided once per pass). Monaghan-Kajtar wall sets and fluid particles with occluders take
 //! the scalar loop (decided per wall set and fluid particle, never per pair).
 //!
 //! Bit-identical to the scalar loop, in two stages per fluid particle and wall set:
 //! 1. The candidates: those of `WallLists::collect` (`wall_lists.rs`: the wall grid's query
 //!    with `r2 > 0`, in its order, with its `d` and `r2` bits, from the particle's Verlet list
-//!    or by the grid walk), the scalar loop's candidates ([`WallSimd::collect`]).
-//! 2. [`WallSimd::wall_pairs`]: each lane performs the IEEE operations of `wall_pair`'s Adami
+//!    or by the grid walk), the scalar loop's candidates ([`WallPairSimd::collect`]).
+//! 2. [`WallPairSimd::wall_pairs`]: each lane performs the IEEE operations of `wall_pair`'s Adami
 //!    arm in the same order (no fused multiply-add; the kernel's `q >= 2` and the artificial
 //!    viscosity's `vr >= 0` are blends of values both arms compute; a pair that fails the
 //!    wet-side test, `d . n_w - depth_w <= 0`, on which `wall_pair` returns a zero `Rates`,
@@ -48,10 +48,10 @@ const _: () = assert!(core::mem::offset_of!(DVec3, y) == 8);
 const _: () = assert!(core::mem::offset_of!(DVec3, z) == 16);
 
 /// Per-pass constants of the wall-pair kernel; exists only for the Wendland kernel of
-/// `WendlandC2::new(h)`; with `avx2` (only from [`WallSimd::plan`]) groups of four go through
+/// `WendlandC2::new(h)`; with `avx2` (only from [`WallPairSimd::plan`]) groups of four go through
 /// the AVX2 kernel, without it every candidate through the scalar `wall_pair`.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct WallSimd {
+pub(crate) struct WallPairSimd {
     /// The proof that the CPU has AVX and AVX2, where it does.
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     avx2: Option<Avx2>,
@@ -85,7 +85,7 @@ fn kernel_constants(kernel: &WendlandC2) -> Option<(f64, f64)> {
     same.then_some((m5a, inv_h))
 }
 
-impl WallSimd {
+impl WallPairSimd {
     /// The kernel for this pass: AVX2 where the CPU has it, `None` (the scalar loop) when the
     /// CPU lacks it or the kernel is not served.
     pub(crate) fn plan(ctx: &PairContext) -> Option<Self> {
@@ -254,7 +254,7 @@ pub(crate) fn scalar_pairs(
 /// The AVX2 kernel (x86-64 only; entered only with an `Avx2` token).
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Particle, WallSimd};
+    use super::{Particle, WallPairSimd};
     use crate::fluid_pair_simd::Candidates;
     use crate::fluid_pair_simd::avx2::{dot, lanes, load4, sel, transpose};
     use crate::fluid_rates::Rates;
@@ -303,7 +303,7 @@ mod avx2 {
     /// The CPU must have AVX and AVX2.
     #[target_feature(enable = "avx,avx2")]
     pub(super) unsafe fn pairs<const MU: bool>(
-        k: &WallSimd,
+        k: &WallPairSimd,
         me: &Particle,
         wall: &WallSet,
         cand: &Candidates,
@@ -475,7 +475,7 @@ mod avx2 {
 
 #[cfg(test)]
 mod tests {
-    use super::{WallSimd, grow, scalar_pairs};
+    use super::{WallPairSimd, grow, scalar_pairs};
     use crate::fluid_pair_simd::{Avx2, Candidates};
     use crate::fluid_rates::Rates;
     use crate::pair_once::{PairOnceScratch, PassOutput, WallShare, evaluate_paths};
@@ -603,10 +603,10 @@ mod tests {
 
     /// The wall path of this machine: AVX2 where detected, else the candidate list with the
     /// scalar `wall_pair` (still a different loop from the grid walk).
-    fn wall_path(ctx: &crate::fluid_rates::PairContext) -> WallSimd {
-        let plan = WallSimd::plan(ctx);
+    fn wall_path(ctx: &crate::fluid_rates::PairContext) -> WallPairSimd {
+        let plan = WallPairSimd::plan(ctx);
         assert_eq!(plan.is_some(), Avx2::detect().is_some(), "served");
-        plan.or_else(|| WallSimd::for_settings(ctx)).unwrap()
+        plan.or_else(|| WallPairSimd::for_settings(ctx)).unwrap()
     }
 
     #[test]
@@ -736,7 +736,7 @@ mod tests {
             let mut served_pairs = 0;
             for i in 0..fluid.len() {
                 for wall in &walls {
-                    let served = WallSimd::serves(&ctx, wall, i).is_some();
+                    let served = WallPairSimd::serves(&ctx, wall, i).is_some();
                     let want = model == adami && !ctx.occlusion.flagged(i);
                     assert_eq!(served, want, "{what}: particle {i}");
                     served_pairs += usize::from(served);
