@@ -13,8 +13,8 @@
 //!    arm in the same order (no fused multiply-add; the kernel's `q >= 2` and the artificial
 //!    viscosity's `vr >= 0` are blends of values both arms compute; a pair that fails the
 //!    wet-side test, `d . n_w - depth_w <= 0`, on which `wall_pair` returns a zero `Rates`,
-//!    gets zero rates by a blend: adding +0 to a running sum that started at +0 changes no
-//!    bit, since such a sum is never -0), and the pairs are added
+//!    gets +0 rates by a blend, which are added as the scalar loop adds that zero `Rates`),
+//!    and the pairs are added
 //!    to the particle's rates and pushed as `WallShare`s lane by lane in pair order, with the
 //!    scalar code's `acceleration != 0` condition. The last group may be partial (its spare
 //!    lanes are computed and dropped).
@@ -435,8 +435,8 @@ mod avx2 {
             }
             // Lane by lane in pair order: out += the pair's rates; a share where the pair's
             // acceleration is not zero (`!=`: true also for NaN, as NEQ_UQ).
-            // Dry pairs: `wall_pair` returns a zero `Rates` (added to sums that are never -0,
-            // so no bit changes, and no share: its acceleration is zero).
+            // Dry pairs: `wall_pair` returns a zero `Rates` (+0 rates, added as below, and no
+            // share: its acceleration is zero).
             for a in acc.iter_mut() {
                 *a = sel(wet, *a, zero);
             }
