@@ -9,22 +9,21 @@
 //! 1. The candidates: those of `WallLists::collect` (`wall_lists.rs`: the wall grid's query
 //!    with `r2 > 0`, in its order, with its `d` and `r2` bits, from the particle's Verlet list
 //!    or by the grid walk), the scalar loop's candidates ([`WallPairSimd::collect`]).
-//! 2. [`WallPairSimd::wall_pairs`]: each lane performs the IEEE operations of `wall_pair`'s Adami
-//!    arm in the same order (no fused multiply-add; the kernel's `q >= 2` and the artificial
-//!    viscosity's `vr >= 0` are blends of values both arms compute; a pair that fails the
-//!    wet-side test, `d . n_w - depth_w <= 0`, on which `wall_pair` returns a zero `Rates`,
-//!    gets +0 rates by a blend, which are added as the scalar loop adds that zero `Rates`),
-//!    and the pairs are added
-//!    to the particle's rates and pushed as `WallShare`s lane by lane in pair order, with the
-//!    scalar code's `acceleration != 0` condition. The last group may be partial (its spare
+//! 2. [`WallPairSimd::wall_pairs`]: each lane performs the IEEE operations of `wall_pair`'s
+//!    Adami arm in the same order (no fused multiply-add; the kernel's `q >= 2` and the
+//!    artificial viscosity's `vr >= 0` are blends of values both arms compute; a pair that
+//!    fails the wet-side test, `d . n_w - depth_w <= 0`, on which `wall_pair` returns a zero
+//!    `Rates`, gets +0 rates by a blend, added as the scalar loop adds that zero `Rates`), and
+//!    the pairs are added to the particle's rates and pushed as `WallShare`s lane by lane in
+//!    pair order, with the scalar code's `acceleration != 0` condition. The last group may be partial (its spare
 //!    lanes are computed and dropped).
 //!
 //! The wall particle's values are read from the `WallSet` by index, four particles at a time
 //! (a `DVec3` as a 16-byte load of x, y and a scalar z, transposed in registers); its mass
 //! `rho_w V_w` and `p_w / (rho_w rho_w)` are computed in the lanes with `wall_pair`'s
 //! operations (so the same bits). Packing them per wall-grid slot once per pass (36b8fdb's
-//! records) cost more than it saved: the walls have three times the fluid's particles, most
-//! of them out of the fluid's reach.
+//! records) cost about what the kernel saved: bench_sph's SPHERIC-2 walls have three times
+//! the fluid's particles (33,738 and 10,850), and every slot was packed twice per step.
 //!
 //! Loads take raw pointers, which is why this file allows `unsafe`: every pointer comes from a
 //! bounds-checked reference (`&v[w]` for a `DVec3`, three f64 whose layout is asserted
@@ -42,6 +41,7 @@ use crate::wall::{Slip, WallModel, WallSet};
 use crate::wendland::WendlandC2;
 use glam::DVec3;
 
+// The layout the kernel's 16-byte `DVec3` loads rely on: x, y, z, three f64 in a row.
 const _: () = assert!(core::mem::size_of::<DVec3>() == 24);
 const _: () = assert!(core::mem::offset_of!(DVec3, x) == 0);
 const _: () = assert!(core::mem::offset_of!(DVec3, y) == 8);
