@@ -23,7 +23,7 @@
 //! `rho_w V_w` and `p_w / (rho_w rho_w)` are computed in the lanes with `wall_pair`'s
 //! operations (so the same bits). Packing them per wall-grid slot once per pass (36b8fdb's
 //! records) cost about what the kernel saved: bench_sph's SPHERIC-2 walls have three times
-//! the fluid's particles (33,738 and 10,850), and every slot was packed twice per step.
+//! the fluid's particles (33,738 and 10,850), every slot packed each step.
 //!
 //! Loads take raw pointers, which is why this file allows `unsafe`: every pointer comes from a
 //! bounds-checked reference (`&v[w]` for a `DVec3`, three f64 whose layout is asserted
