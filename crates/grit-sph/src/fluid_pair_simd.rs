@@ -404,6 +404,45 @@ fn scan(
     });
 }
 
+/// Appends to `cand` (emptied first; `index` not filled) the slots of `list` (slots of the
+/// cell-ordered positions `pos`, m) with `d = qs - x_k` (m), `r2 = |d|^2` (m^2) and
+/// `0 < r2 < r2max`, in the list's order: the filter of a Verlet list (`wall_lists.rs`). With a
+/// wide `Avx2` token, eight entries at a time (AVX-512 gathers, lanes compressed in registers);
+/// the same IEEE operations per entry either way.
+pub(crate) fn filter_listed(
+    avx2: Option<Avx2>,
+    pos: &[DVec3],
+    qs: DVec3,
+    list: &[u32],
+    r2max: f64,
+    cand: &mut Candidates,
+) {
+    cand.clear();
+    cand.reserve(list.len() + 8);
+    let mut done = 0;
+    #[cfg(target_arch = "x86_64")]
+    if avx2.is_some_and(|t| t.wide) {
+        // SAFETY: `wide` is set only where `Avx2::detect` found AVX-512F and AVX-512VL.
+        done = unsafe { avx512::filter_listed(pos, qs, list, r2max, cand) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = avx2;
+    let mut n = cand.n;
+    for &k in &list[done..] {
+        let d = qs - pos[k as usize];
+        let r2 = d.length_squared();
+        if r2 < r2max && r2 > 0.0 {
+            cand.slot[n] = k;
+            cand.dx[n] = d.x;
+            cand.dy[n] = d.y;
+            cand.dz[n] = d.z;
+            cand.r2[n] = r2;
+            n += 1;
+        }
+    }
+    cand.n = n;
+}
+
 /// The candidate walk of the vector scans: the query's cells ([`CellGrid::for_each_range_from`]),
 /// runs of consecutive slot ranges with the same shift merged, `run(qs, s, e)` per run.
 #[cfg(target_arch = "x86_64")]
@@ -469,6 +508,84 @@ mod avx512 {
         walk(grid, q, radius, first, |qs, s, e| {
             run(pos, qs, s, e, r2max, cand)
         });
+    }
+
+    /// [`super::filter_listed`] on whole groups of eight entries of `list`; returns how many
+    /// entries it did (the rest, fewer than eight or a group with a slot out of range, is the
+    /// caller's). `cand` must have storage for `list.len() + 8` entries.
+    #[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
+    pub(super) unsafe fn filter_listed(
+        pos: &[DVec3],
+        qs: DVec3,
+        list: &[u32],
+        r2max: f64,
+        cand: &mut Candidates,
+    ) -> usize {
+        let (qx, qy, qz) = (
+            _mm512_set1_pd(qs.x),
+            _mm512_set1_pd(qs.y),
+            _mm512_set1_pd(qs.z),
+        );
+        let (r2m, zero) = (_mm512_set1_pd(r2max), _mm512_setzero_pd());
+        // The gathers' i32 indices 3 k + 2 must not overflow.
+        if pos.len() > i32::MAX as usize / 3 {
+            return 0;
+        }
+        let base = pos.as_ptr() as *const f64;
+        let (three, one) = (_mm256_set1_epi32(3), _mm256_set1_epi32(1));
+        let mut n = cand.n;
+        let mut done = 0;
+        for group in list.chunks_exact(WIDE) {
+            // Every slot of the group indexes `pos` (checked here, before the gathers).
+            if group.iter().any(|&k| k as usize >= pos.len()) {
+                break;
+            }
+            // SAFETY: `group` is eight u32 (unaligned 32-byte load).
+            let slots = unsafe { _mm256_loadu_si256(group.as_ptr() as *const __m256i) };
+            let ix = _mm256_mullo_epi32(slots, three);
+            let iy = _mm256_add_epi32(ix, one);
+            let iz = _mm256_add_epi32(iy, one);
+            // SAFETY: each lane reads f64 number 3 k + a (a < 3) from the start of `pos`,
+            // inside its slot k < pos.len() (checked above; DVec3 is three f64, asserted at
+            // the top of the file); 3 k + 2 < 3 len <= i32::MAX (checked at the start).
+            let (x, y, z) = unsafe {
+                (
+                    _mm512_i32gather_pd::<8>(ix, base),
+                    _mm512_i32gather_pd::<8>(iy, base),
+                    _mm512_i32gather_pd::<8>(iz, base),
+                )
+            };
+            let d = [
+                _mm512_sub_pd(qx, x),
+                _mm512_sub_pd(qy, y),
+                _mm512_sub_pd(qz, z),
+            ];
+            let r2 = _mm512_add_pd(
+                _mm512_add_pd(_mm512_mul_pd(d[0], d[0]), _mm512_mul_pd(d[1], d[1])),
+                _mm512_mul_pd(d[2], d[2]),
+            );
+            let m = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(r2, r2m)
+                & _mm512_cmp_pd_mask::<_CMP_GT_OQ>(r2, zero);
+            let dx = &mut cand.dx[n..n + WIDE];
+            let dy = &mut cand.dy[n..n + WIDE];
+            let dz = &mut cand.dz[n..n + WIDE];
+            let rr = &mut cand.r2[n..n + WIDE];
+            let sl = &mut cand.slot[n..n + WIDE];
+            // SAFETY: each destination is a bounds-checked subslice of eight entries: the
+            // unaligned 64- and 32-byte stores stay inside it.
+            unsafe {
+                _mm512_storeu_pd(dx.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[0]));
+                _mm512_storeu_pd(dy.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[1]));
+                _mm512_storeu_pd(dz.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[2]));
+                _mm512_storeu_pd(rr.as_mut_ptr(), _mm512_maskz_compress_pd(m, r2));
+                let sl = sl.as_mut_ptr() as *mut __m256i;
+                _mm256_storeu_si256(sl, _mm256_maskz_compress_epi32(m, slots));
+            }
+            n += m.count_ones() as usize;
+            done += WIDE;
+        }
+        cand.n = n;
+        done
     }
 
     /// Slots `s..e`: `d = qs - x_k`, `r2 = (dx dx + dy dy) + dz dz`, kept where

@@ -18,7 +18,7 @@
 //! domain axis keep the grid walk.
 
 use crate::cell_grid::CellGrid;
-use crate::fluid_pair_simd::{Avx2, Candidates, collect_candidates};
+use crate::fluid_pair_simd::{Avx2, Candidates, collect_candidates, filter_listed};
 use glam::DVec3;
 use rayon::prelude::*;
 
@@ -167,25 +167,9 @@ impl WallLists {
             collect_candidates(avx2, grid, q, radius, 0, cand, blocked);
             return;
         };
-        cand.clear();
-        cand.reserve(list.len());
         let (pos, r2max) = (grid.sorted_positions(), radius * radius);
         // The grid walk's query point on axes without a periodic shift.
-        let qs = q + DVec3::ZERO;
-        let mut n = 0;
-        for &k in list {
-            let d = qs - pos[k as usize];
-            let r2 = d.length_squared();
-            if r2 < r2max && r2 > 0.0 {
-                cand.slot[n] = k;
-                cand.dx[n] = d.x;
-                cand.dy[n] = d.y;
-                cand.dz[n] = d.z;
-                cand.r2[n] = r2;
-                n += 1;
-            }
-        }
-        cand.n = n;
+        filter_listed(avx2, pos, q + DVec3::ZERO, list, r2max, cand);
         cand.finish(grid.cell_order(), &mut blocked);
     }
 }
@@ -245,9 +229,17 @@ mod tests {
             lists.refresh(&[&wall], std::slice::from_ref(&grid), &fluid, &id, support);
             for (i, x) in fluid.iter().enumerate() {
                 let wet = |_: usize, d: DVec3| d.dot(normal) - 0.5 * dx <= 0.0;
-                lists.collect(0, i, avx2, &grid, *x, support, &mut a, wet);
-                collect_candidates(avx2, &grid, *x, support, 0, &mut b, wet);
-                assert_eq!(listed(&a), listed(&b), "step {step} particle {i}");
+                let none = |_: usize, _: DVec3| false;
+                // The scalar, four- and (where the CPU has it) eight-lane list filters, with
+                // a wet-side filter and with none.
+                for t in [None, avx2.map(Avx2::narrow), avx2] {
+                    collect_candidates(None, &grid, *x, support, 0, &mut b, wet);
+                    lists.collect(0, i, t, &grid, *x, support, &mut a, wet);
+                    assert_eq!(listed(&a), listed(&b), "step {step} particle {i}");
+                    collect_candidates(None, &grid, *x, support, 0, &mut b, none);
+                    lists.collect(0, i, t, &grid, *x, support, &mut a, none);
+                    assert_eq!(listed(&a), listed(&b), "step {step} particle {i}");
+                }
                 from_lists += usize::from(lists.sets[0].usable);
             }
             for x in fluid.iter_mut() {
@@ -259,6 +251,9 @@ mod tests {
                 };
                 *x += DVec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * big;
             }
+            // One particle sits exactly on a wall particle (r2 = 0, which the filter drops).
+            let k = fluid.len() / 2;
+            fluid[k] = wall[37];
             if step % 13 == 5 {
                 fluid.reverse();
                 id.reverse();
