@@ -483,14 +483,46 @@ fn walk(
 /// [`scalar_scan`] and the AVX2 scan, so the same candidates with the same bits in the same
 /// order.
 #[cfg(target_arch = "x86_64")]
-mod avx512 {
+pub(crate) mod avx512 {
     use super::{Candidates, scalar_scan, walk};
     use crate::cell_grid::CellGrid;
     use core::arch::x86_64::*;
     use glam::DVec3;
 
     /// Slots per group.
-    const WIDE: usize = 8;
+    pub(crate) const WIDE: usize = 8;
+
+    /// Appends the lanes `m` of `d` (m), `r2` (m^2) and `slots` at entry `n` of `cand`,
+    /// compressed to the front in registers (a compressing store to memory is several times
+    /// slower on Intel cores) and all eight stored; returns the new length `n + popcount(m)`.
+    /// `cand`'s storage must reach eight entries past `n` (bounds-checked).
+    #[inline]
+    #[target_feature(enable = "avx,avx2,avx512f,avx512vl")]
+    pub(crate) fn append(
+        cand: &mut Candidates,
+        n: usize,
+        m: __mmask8,
+        d: [__m512d; 3],
+        r2: __m512d,
+        slots: __m256i,
+    ) -> usize {
+        let dx = &mut cand.dx[n..n + WIDE];
+        let dy = &mut cand.dy[n..n + WIDE];
+        let dz = &mut cand.dz[n..n + WIDE];
+        let rr = &mut cand.r2[n..n + WIDE];
+        let sl = &mut cand.slot[n..n + WIDE];
+        // SAFETY: each destination is a bounds-checked subslice of eight entries: the
+        // unaligned 64- and 32-byte stores stay inside it.
+        unsafe {
+            _mm512_storeu_pd(dx.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[0]));
+            _mm512_storeu_pd(dy.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[1]));
+            _mm512_storeu_pd(dz.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[2]));
+            _mm512_storeu_pd(rr.as_mut_ptr(), _mm512_maskz_compress_pd(m, r2));
+            let sl = sl.as_mut_ptr() as *mut __m256i;
+            _mm256_storeu_si256(sl, _mm256_maskz_compress_epi32(m, slots));
+        }
+        n + m.count_ones() as usize
+    }
 
     /// [`super::avx2::collect`] with the eight-slot [`run`].
     ///
@@ -566,22 +598,7 @@ mod avx512 {
             );
             let m = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(r2, r2m)
                 & _mm512_cmp_pd_mask::<_CMP_GT_OQ>(r2, zero);
-            let dx = &mut cand.dx[n..n + WIDE];
-            let dy = &mut cand.dy[n..n + WIDE];
-            let dz = &mut cand.dz[n..n + WIDE];
-            let rr = &mut cand.r2[n..n + WIDE];
-            let sl = &mut cand.slot[n..n + WIDE];
-            // SAFETY: each destination is a bounds-checked subslice of eight entries: the
-            // unaligned 64- and 32-byte stores stay inside it.
-            unsafe {
-                _mm512_storeu_pd(dx.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[0]));
-                _mm512_storeu_pd(dy.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[1]));
-                _mm512_storeu_pd(dz.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[2]));
-                _mm512_storeu_pd(rr.as_mut_ptr(), _mm512_maskz_compress_pd(m, r2));
-                let sl = sl.as_mut_ptr() as *mut __m256i;
-                _mm256_storeu_si256(sl, _mm256_maskz_compress_epi32(m, slots));
-            }
-            n += m.count_ones() as usize;
+            n = append(cand, n, m, d, r2, slots);
             done += WIDE;
         }
         cand.n = n;
@@ -654,25 +671,8 @@ mod avx512 {
                 m &= ((1u32 << (e - k)) - 1) as u8;
             }
             let slots = _mm256_add_epi32(_mm256_set1_epi32(k as i32), lane);
-            let dx = &mut cand.dx[n..n + WIDE];
-            let dy = &mut cand.dy[n..n + WIDE];
-            let dz = &mut cand.dz[n..n + WIDE];
-            let rr = &mut cand.r2[n..n + WIDE];
-            let sl = &mut cand.slot[n..n + WIDE];
-            // The kept lanes compressed to the front in registers (a compressing store to
-            // memory is several times slower on Intel cores), then all eight stored.
-            // SAFETY: each destination is a bounds-checked subslice of eight entries (the
-            // storage is `WIDE` longer than the list after `reserve`): the unaligned 64- and
-            // 32-byte stores stay inside it.
-            unsafe {
-                _mm512_storeu_pd(dx.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[0]));
-                _mm512_storeu_pd(dy.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[1]));
-                _mm512_storeu_pd(dz.as_mut_ptr(), _mm512_maskz_compress_pd(m, d[2]));
-                _mm512_storeu_pd(rr.as_mut_ptr(), _mm512_maskz_compress_pd(m, r2));
-                let sl = sl.as_mut_ptr() as *mut __m256i;
-                _mm256_storeu_si256(sl, _mm256_maskz_compress_epi32(m, slots));
-            }
-            n += m.count_ones() as usize;
+            // The storage is `WIDE` longer than the list after `reserve`.
+            n = append(cand, n, m, d, r2, slots);
             k += WIDE;
         }
         cand.n = n;
@@ -715,9 +715,9 @@ const fn pack_tables() -> ([[u32; 4]; 16], [[i32; 8]; 16]) {
     (lane, perm)
 }
 
-/// [`pack_tables`], evaluated at compile time.
+/// [`pack_tables`], evaluated at compile time (also `wall_state_simd.rs`'s packing).
 #[cfg(target_arch = "x86_64")]
-const PACK: ([[u32; 4]; 16], [[i32; 8]; 16]) = pack_tables();
+pub(crate) const PACK: ([[u32; 4]; 16], [[i32; 8]; 16]) = pack_tables();
 
 /// The scalar loop of `ChunkOut::fill` over candidates `from..`: `fluid_pair::<true>` per pair,
 /// the other side added to `acc[l]`.
@@ -1167,7 +1167,7 @@ pub(crate) mod avx2 {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::{Avx2, collect_candidates};
     use super::{Candidates, FluidSimd, avx2_detected, scalar_pairs};
     use crate::fluid_rates::Rates;
@@ -1175,8 +1175,9 @@ mod tests {
     use crate::*;
     use glam::DVec3;
 
-    /// Pseudo-random numbers in [-0.5, 0.5) (64-bit LCG, Knuth's MMIX constants).
-    fn lcg(seed: u64) -> impl FnMut() -> f64 {
+    /// Pseudo-random numbers in [-0.5, 0.5) (64-bit LCG, Knuth's MMIX constants; also the
+    /// other SIMD files' tests).
+    pub(crate) fn lcg(seed: u64) -> impl FnMut() -> f64 {
         let mut s = seed;
         move || {
             s = s
@@ -1186,7 +1187,8 @@ mod tests {
         }
     }
 
-    fn phase(mu: f64, alpha: f64) -> FluidPhase {
+    /// Tait water (c0 20 m/s) with dynamic viscosity `mu` (Pa s) and artificial `alpha`.
+    pub(crate) fn phase(mu: f64, alpha: f64) -> FluidPhase {
         FluidPhase {
             rest_density: 1000.0,
             eos: Eos::Tait {

@@ -476,38 +476,12 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::{WallPairSimd, grow, scalar_pairs};
+    use crate::fluid_pair_simd::tests::{lcg, phase};
     use crate::fluid_pair_simd::{Avx2, Candidates};
     use crate::fluid_rates::Rates;
     use crate::pair_once::{PairOnceScratch, PassOutput, WallShare, evaluate_paths};
     use crate::*;
     use glam::DVec3;
-
-    /// Pseudo-random numbers in [-0.5, 0.5) (64-bit LCG, Knuth's MMIX constants).
-    fn lcg(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed;
-        move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        }
-    }
-
-    /// Tait water (c0 20 m/s) with dynamic viscosity `mu` (Pa s) and artificial `alpha`.
-    fn phase(mu: f64, alpha: f64) -> FluidPhase {
-        FluidPhase {
-            rest_density: 1000.0,
-            eos: Eos::Tait {
-                gamma: 7.0,
-                sound_speed: SoundSpeed::Given(20.0),
-            },
-            viscosity: Viscosity {
-                dynamic: mu,
-                artificial_alpha: alpha,
-            },
-            pressure_floor: None,
-        }
-    }
 
     /// A jittered block with random velocities and densities in a closed tank of `model`
     /// walls (several 256-slot chunks), with a thin two-faced plate through the block when

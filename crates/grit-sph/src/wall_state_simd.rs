@@ -231,6 +231,7 @@ mod avx2 {
     use crate::cell_grid::CellGrid;
     use crate::fluid_pair_simd::Candidates;
     use crate::fluid_pair_simd::LANES;
+    use crate::fluid_pair_simd::PACK;
     use crate::fluid_pair_simd::avx2::{dot, lanes, sel, transpose};
     use crate::fluid_pair_simd::avx2::{load4, store4};
     use crate::wall_occlusion::Occlusion;
@@ -331,45 +332,6 @@ mod avx2 {
         m
     }
 
-    /// For each 4-bit lane mask: the ascending list of its set lanes (padded with lane 0), as
-    /// lane numbers and as `permutevar8x32` indices (two 32-bit halves per f64 lane); the
-    /// table of `fluid_pair_simd.rs`, copied.
-    const fn pack_tables() -> ([[u32; 4]; 16], [[i32; 8]; 16]) {
-        let mut lane = [[0u32; 4]; 16];
-        let mut perm = [[0i32; 8]; 16];
-        let mut m = 0;
-        while m < 16 {
-            let (mut n, mut b) = (0usize, 0usize);
-            while b < 4 {
-                if m & (1 << b) != 0 {
-                    lane[m][n] = b as u32;
-                    perm[m][2 * n] = (2 * b) as i32;
-                    perm[m][2 * n + 1] = (2 * b + 1) as i32;
-                    n += 1;
-                }
-                b += 1;
-            }
-            m += 1;
-        }
-        (lane, perm)
-    }
-
-    /// [`pack_tables`], evaluated at compile time.
-    const PACK: ([[u32; 4]; 16], [[i32; 8]; 16]) = pack_tables();
-
-    /// Makes room for `extra` more entries after the first `cand.n` of `cand`.
-    fn reserve(cand: &mut Candidates, extra: usize) {
-        let need = cand.n + extra;
-        if cand.slot.len() < need {
-            let len = need.max(2 * cand.slot.len()).max(64);
-            cand.slot.resize(len, 0);
-            cand.dx.resize(len, 0.0);
-            cand.dy.resize(len, 0.0);
-            cand.dz.resize(len, 0.0);
-            cand.r2.resize(len, 0.0);
-        }
-    }
-
     /// Collects into `cand` (emptied first), in the query's visit order, the slots of the
     /// ranges `list` that pass the distance test and the geometric wet-side test (see the
     /// module docs): their slot, `r2 = |q_s - x_k|^2` (m^2) and the wet-side vector
@@ -400,7 +362,7 @@ mod avx2 {
                 _mm256_set1_pd(qs.y),
                 _mm256_set1_pd(qs.z),
             ];
-            reserve(cand, end - start + LANES);
+            cand.reserve(end - start + LANES);
             let mut k = start;
             while k < end {
                 if k + LANES > xyz[0].len() {
@@ -678,11 +640,9 @@ mod avx2 {
 mod avx512 {
     use super::RangeList;
     use crate::fluid_pair_simd::Candidates;
+    use crate::fluid_pair_simd::avx512::{WIDE, append};
     use core::arch::x86_64::*;
     use glam::DVec3;
-
-    /// Slots per group.
-    const WIDE: usize = 8;
 
     /// The slots of `list` (ranges of the fluid grid's cell-ordered coordinates `xyz`, m)
     /// within the support (`r2 < r2max`, m^2) that lie on the wet side of the wall particle
@@ -780,23 +740,8 @@ mod avx512 {
                 }
                 let i = cand.n;
                 let slots = _mm256_add_epi32(_mm256_set1_epi32(k as i32), lane);
-                let dx = &mut cand.dx[i..i + WIDE];
-                let dy = &mut cand.dy[i..i + WIDE];
-                let dz = &mut cand.dz[i..i + WIDE];
-                let rr = &mut cand.r2[i..i + WIDE];
-                let sl = &mut cand.slot[i..i + WIDE];
-                // SAFETY: each destination is a bounds-checked subslice of eight entries (the
-                // storage is `WIDE` longer than the list after `reserve`): the unaligned 64-
-                // and 32-byte stores stay inside it.
-                unsafe {
-                    _mm512_storeu_pd(dx.as_mut_ptr(), _mm512_maskz_compress_pd(m, w[0]));
-                    _mm512_storeu_pd(dy.as_mut_ptr(), _mm512_maskz_compress_pd(m, w[1]));
-                    _mm512_storeu_pd(dz.as_mut_ptr(), _mm512_maskz_compress_pd(m, w[2]));
-                    _mm512_storeu_pd(rr.as_mut_ptr(), _mm512_maskz_compress_pd(m, r2));
-                    let sl = sl.as_mut_ptr() as *mut __m256i;
-                    _mm256_storeu_si256(sl, _mm256_maskz_compress_epi32(m, slots));
-                }
-                cand.n += m.count_ones() as usize;
+                // The storage is `WIDE` longer than the list after `reserve`.
+                cand.n = append(cand, i, m, w, r2, slots);
                 k += WIDE;
             }
         }
@@ -812,20 +757,10 @@ mod tests {
     use crate::cell_grid::CellGrid;
     use crate::eos::ResolvedEos;
     use crate::fluid_pair_simd::Avx2;
+    use crate::fluid_pair_simd::tests::lcg;
     use crate::wall_occlusion::Occlusion;
     use crate::*;
     use glam::DVec3;
-
-    /// Pseudo-random numbers in [-0.5, 0.5) (64-bit LCG, Knuth's MMIX constants).
-    fn lcg(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed;
-        move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        }
-    }
 
     /// The bits of a vector's components.
     fn bits3(v: DVec3) -> [u64; 3] {
