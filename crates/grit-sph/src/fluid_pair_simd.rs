@@ -180,7 +180,7 @@ pub(crate) struct FluidSimd {
 /// `-5 alpha` and `1/h` of `WendlandC2::new(h)`, operation for operation, or `None` when
 /// `kernel` is not what `WendlandC2::new` gives or its gradient does not reproduce
 /// `r * (m5a t^3 / h^2)` bit for bit at a few radii (then the scalar path is used).
-fn kernel_constants(kernel: &WendlandC2) -> Option<(f64, f64)> {
+pub(crate) fn kernel_constants(kernel: &WendlandC2) -> Option<(f64, f64)> {
     let h = kernel.h;
     if !(h.is_finite() && h > 0.0) || *kernel != WendlandC2::new(h) {
         return None;

@@ -34,11 +34,10 @@
 #![allow(unsafe_code)]
 
 use crate::cell_grid::CellGrid;
-use crate::fluid_pair_simd::{Avx2, Candidates};
+use crate::fluid_pair_simd::{Avx2, Candidates, kernel_constants};
 use crate::fluid_rates::{PairContext, Rates};
 use crate::pair_once::{WallShare, add_wall};
 use crate::wall::{Slip, WallModel, WallSet};
-use crate::wendland::WendlandC2;
 use glam::DVec3;
 
 // The layout the kernel's 16-byte `DVec3` loads rely on: x, y, z, three f64 in a row.
@@ -61,28 +60,6 @@ pub(crate) struct WallPairSimd {
     /// `1 / h`, 1/m.
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     inv_h: f64,
-}
-
-/// `-5 alpha` and `1/h` of `WendlandC2::new(h)`, operation for operation, or `None` when
-/// `kernel` is not what `WendlandC2::new` gives or its gradient does not reproduce
-/// `r * (m5a t^3 / h^2)` bit for bit at a few radii (a copy of `fluid_pair_simd.rs`'s check).
-fn kernel_constants(kernel: &WendlandC2) -> Option<(f64, f64)> {
-    let h = kernel.h;
-    if !(h.is_finite() && h > 0.0) || *kernel != WendlandC2::new(h) {
-        return None;
-    }
-    let alpha = 21.0 / (16.0 * std::f64::consts::PI * h * h * h);
-    let (m5a, inv_h) = (-5.0 * alpha, 1.0 / h);
-    let replica = |r: f64| {
-        let q = r * inv_h;
-        let t = 1.0 - 0.5 * q;
-        r * (m5a * t * t * t * inv_h * inv_h)
-    };
-    let same = [0.1, 0.5, 0.77, 1.0, 1.3, 1.9, 1.999].iter().all(|&f| {
-        let r = f * h;
-        replica(r).to_bits() == kernel.gradient(DVec3::new(r, 0.0, 0.0), r).x.to_bits()
-    });
-    same.then_some((m5a, inv_h))
 }
 
 impl WallPairSimd {
