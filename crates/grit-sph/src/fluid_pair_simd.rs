@@ -820,6 +820,40 @@ pub(crate) mod avx2 {
         ]
     }
 
+    /// `WendlandC2::gradient(d, sqrt(r2))` per lane, operation for operation: `q = r (1/h)`,
+    /// `t = 1 - 0.5 q`, `d (((m5a t) t) t (1/h)) (1/h)`, zero where `q >= 2` (`m5a = -5 alpha`,
+    /// 1/m^3; `inv_h`, 1/m; `d` in m, `r2` in m^2).
+    #[inline]
+    #[target_feature(enable = "avx,avx2")]
+    pub(crate) fn gradient(
+        d: [__m256d; 3],
+        r2: __m256d,
+        m5a: __m256d,
+        inv_h: __m256d,
+    ) -> [__m256d; 3] {
+        let (zero, one, half, two) = (
+            _mm256_setzero_pd(),
+            _mm256_set1_pd(1.0),
+            _mm256_set1_pd(0.5),
+            _mm256_set1_pd(2.0),
+        );
+        let q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
+        let outside = _mm256_cmp_pd::<_CMP_GE_OQ>(q, two);
+        let t = _mm256_sub_pd(one, _mm256_mul_pd(half, q));
+        let f = _mm256_mul_pd(
+            _mm256_mul_pd(
+                _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(m5a, t), t), t),
+                inv_h,
+            ),
+            inv_h,
+        );
+        [
+            sel(outside, zero, _mm256_mul_pd(d[0], f)),
+            sel(outside, zero, _mm256_mul_pd(d[1], f)),
+            sel(outside, zero, _mm256_mul_pd(d[2], f)),
+        ]
+    }
+
     /// The candidate walk of [`FluidSimd::collect`] (without `blocked`): the query's cells,
     /// runs of consecutive slot ranges with the same shift merged, each run through [`run`].
     ///
@@ -968,7 +1002,7 @@ pub(crate) mod avx2 {
         let zero = _mm256_setzero_pd();
         let sign = splat(-0.0);
         let neg = |v: __m256d| _mm256_xor_pd(v, sign);
-        let (one, half, two) = (splat(1.0), splat(0.5), splat(2.0));
+        let (one, half) = (splat(1.0), splat(0.5));
         let (m5a, inv_h, eta2) = (splat(s.m5a), splat(s.inv_h), splat(s.eta2));
         let (alpha_h, mu_sum, diff_k) = (splat(s.alpha_h), splat(s.mu_sum), splat(s.diff_k));
         let (neg_rho0, c02) = (splat(s.neg_rho0), splat(s.c02));
@@ -1018,22 +1052,7 @@ pub(crate) mod avx2 {
             let [inv_j, rho_j, m_j, c_j] = transpose([b0, b1, b2, b3]);
             let d = [load4(&cand.dx, o), load4(&cand.dy, o), load4(&cand.dz, o)];
             let r2 = load4(&cand.r2, o);
-            // WendlandC2::gradient(d, sqrt(r2)): zero where q >= 2.
-            let q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
-            let outside = _mm256_cmp_pd::<_CMP_GE_OQ>(q, two);
-            let t = _mm256_sub_pd(one, _mm256_mul_pd(half, q));
-            let f = _mm256_mul_pd(
-                _mm256_mul_pd(
-                    _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(m5a, t), t), t),
-                    inv_h,
-                ),
-                inv_h,
-            );
-            let grad = [
-                sel(outside, zero, _mm256_mul_pd(d[0], f)),
-                sel(outside, zero, _mm256_mul_pd(d[1], f)),
-                sel(outside, zero, _mm256_mul_pd(d[2], f)),
-            ];
+            let grad = gradient(d, r2, m5a, inv_h);
             // v_ij = me.velocity - pj.velocity; vdg = v_ij . grad.
             let vij = [
                 _mm256_sub_pd(vi[0], vjx),

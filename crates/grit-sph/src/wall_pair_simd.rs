@@ -233,7 +233,7 @@ pub(crate) fn scalar_pairs(
 mod avx2 {
     use super::{Particle, WallPairSimd};
     use crate::fluid_pair_simd::Candidates;
-    use crate::fluid_pair_simd::avx2::{dot, lanes, load4, sel, transpose};
+    use crate::fluid_pair_simd::avx2::{dot, gradient, lanes, load4, sel, transpose};
     use crate::fluid_rates::Rates;
     use crate::pair_once::WallShare;
     use crate::wall::WallSet;
@@ -299,7 +299,7 @@ mod avx2 {
         let groups = if fits { whole / LANES } else { n / LANES };
         let splat = |x: f64| _mm256_set1_pd(x);
         let zero = _mm256_setzero_pd();
-        let (one, half, two) = (splat(1.0), splat(0.5), splat(2.0));
+        let half = splat(0.5);
         let (m5a, inv_h) = (splat(k.m5a), splat(k.inv_h));
         let (h, eta2) = (splat(me.h), splat(me.eta2));
         let vi = [
@@ -340,21 +340,7 @@ mod avx2 {
             let depth = gather(&wall.depth, w);
             let wet = _mm256_cmp_pd::<_CMP_NLE_UQ>(_mm256_sub_pd(dot(d, normal), depth), zero);
             // grad = WendlandC2::gradient(d, sqrt(r2)): zero where q >= 2.
-            let q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
-            let outside = _mm256_cmp_pd::<_CMP_GE_OQ>(q, two);
-            let t = _mm256_sub_pd(one, _mm256_mul_pd(half, q));
-            let f = _mm256_mul_pd(
-                _mm256_mul_pd(
-                    _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(m5a, t), t), t),
-                    inv_h,
-                ),
-                inv_h,
-            );
-            let grad = [
-                sel(outside, zero, _mm256_mul_pd(d[0], f)),
-                sel(outside, zero, _mm256_mul_pd(d[1], f)),
-                sel(outside, zero, _mm256_mul_pd(d[2], f)),
-            ];
+            let grad = gradient(d, r2, m5a, inv_h);
             // v_wall = v_i - v_w; out.density_rate += m_w (v_wall . grad) (into a zero Rates).
             let v_wall = [
                 _mm256_sub_pd(vi[0], vwx),
