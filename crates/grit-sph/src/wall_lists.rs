@@ -230,8 +230,8 @@ mod tests {
             for (i, x) in fluid.iter().enumerate() {
                 let wet = |_: usize, d: DVec3| d.dot(normal) - 0.5 * dx <= 0.0;
                 let none = |_: usize, _: DVec3| false;
-                // The scalar, four- and (where the CPU has it) eight-lane list filters, with
-                // a wet-side filter and with none.
+                // The scalar list filter (no token, or an AVX2 token without AVX-512) and,
+                // where the CPU has it, the eight-lane one; with a wet-side filter and none.
                 for t in [None, avx2.map(Avx2::narrow), avx2] {
                     collect_candidates(None, &grid, *x, support, 0, &mut b, wet);
                     lists.collect(0, i, t, &grid, *x, support, &mut a, wet);

@@ -366,18 +366,7 @@ mod avx2 {
             let mut k = start;
             while k < end {
                 if k + LANES > xyz[0].len() {
-                    for l in k..end {
-                        let d = qs - DVec3::new(xyz[0][l], xyz[1][l], xyz[2][l]);
-                        let r2 = d.length_squared();
-                        let w = d - off;
-                        if r2 < r2max && -w.dot(n) - depth > 0.0 {
-                            let i = cand.n;
-                            cand.slot[i] = l as u32;
-                            (cand.dx[i], cand.dy[i], cand.dz[i]) = (w.x, w.y, w.z);
-                            cand.r2[i] = r2;
-                            cand.n += 1;
-                        }
-                    }
+                    super::scan_tail(xyz, qs, off, n, depth, r2max, k..end, cand);
                     break;
                 }
                 let d = [
@@ -633,6 +622,35 @@ mod avx2 {
     }
 }
 
+/// The vector scans' last slots (fewer than a group before the end of the coordinates) one
+/// by one with the same operations: slot l is kept where `r2 = |q_s - x_l|^2 < r2max` (m^2)
+/// and `-(w . n) - depth > 0`, `w = (q_s - x_l) - off` (m), stored as `dx, dy, dz`.
+#[cfg(target_arch = "x86_64")]
+#[allow(clippy::too_many_arguments)]
+fn scan_tail(
+    xyz: &[Vec<f64>; 3],
+    qs: DVec3,
+    off: DVec3,
+    n: DVec3,
+    depth: f64,
+    r2max: f64,
+    slots: std::ops::Range<usize>,
+    cand: &mut Candidates,
+) {
+    for l in slots {
+        let d = qs - DVec3::new(xyz[0][l], xyz[1][l], xyz[2][l]);
+        let r2 = d.length_squared();
+        let w = d - off;
+        if r2 < r2max && -w.dot(n) - depth > 0.0 {
+            let i = cand.n;
+            cand.slot[i] = l as u32;
+            (cand.dx[i], cand.dy[i], cand.dz[i]) = (w.x, w.y, w.z);
+            cand.r2[i] = r2;
+            cand.n += 1;
+        }
+    }
+}
+
 /// The wet-side candidate scan of the gathers eight slots at a time with AVX-512 (masked
 /// compares, the kept lanes compressed in registers): the same IEEE operations per lane as the
 /// AVX2 scan (`avx2::scan`), so the same candidates with the same bits in the same order.
@@ -700,18 +718,7 @@ mod avx512 {
             let mut k = start;
             while k < end {
                 if k + WIDE > len {
-                    for l in k..end {
-                        let d = qs - DVec3::new(xyz[0][l], xyz[1][l], xyz[2][l]);
-                        let r2 = d.length_squared();
-                        let w = d - off;
-                        if r2 < r2max && -w.dot(n) - depth > 0.0 {
-                            let i = cand.n;
-                            cand.slot[i] = l as u32;
-                            (cand.dx[i], cand.dy[i], cand.dz[i]) = (w.x, w.y, w.z);
-                            cand.r2[i] = r2;
-                            cand.n += 1;
-                        }
-                    }
+                    super::scan_tail(xyz, qs, off, n, depth, r2max, k..end, cand);
                     break;
                 }
                 let d = [
