@@ -459,11 +459,25 @@ impl SphSolver {
         fluid: &mut Fluid,
         walls: &mut [WallSet],
     ) -> Result<PhaseTimings, SphError> {
+        self.evaluate_walls_checked(fluid, walls, false)
+    }
+
+    /// [`SphSolver::evaluate`]; with `grids_current` the wall grids were just brought up to
+    /// date for these walls (`step` does so before the drift, and nothing moves the walls
+    /// until its evaluation), so their positions are not compared again.
+    fn evaluate_walls_checked(
+        &mut self,
+        fluid: &mut Fluid,
+        walls: &mut [WallSet],
+        grids_current: bool,
+    ) -> Result<PhaseTimings, SphError> {
         self.validate(fluid)?;
         let mut t = PhaseTimings::default();
         let t0 = Instant::now();
         self.build_fluid_grid(&fluid.position);
-        self.build_wall_grids(walls);
+        if !grids_current {
+            self.build_wall_grids(walls);
+        }
         let d = self.settings.domain;
         self.occlusion.rebuild(
             self.settings.thin_wall_occlusion,
@@ -806,7 +820,7 @@ impl SphSolver {
                 .for_each(|(i, e)| *e = he[i] + de[i] * half);
         }
         timings.integrate += t0.elapsed().as_secs_f64();
-        let t = match self.evaluate(fluid, walls) {
+        let t = match self.evaluate_walls_checked(fluid, walls, true) {
             Ok(t) => t,
             Err(e) => {
                 self.restore(fluid);
